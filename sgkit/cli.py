@@ -1,0 +1,170 @@
+"""The ``sgkit`` command line: ``plan``, ``validate`` and ``check``.
+
+Exit codes are a contract other tools rely on: 0 when the command succeeded (a plan was
+found, a plan is valid, a file parses), 1 when the answer is "no" (no plan within the
+limits, an invalid plan), 2 on bad input, with one line on stderr naming file:line:col.
+No Python traceback reaches the user.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from typing import Callable, Sequence
+
+from .errors import PDDLError
+
+SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
+                  "hc", "regression"]
+HEURISTIC_CHOICES = ["ff", "add", "max", "goalcount", "cea", "lmcount", "blind"]
+EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+class _ArgumentParser(argparse.ArgumentParser):
+    """argparse, but usage errors exit with the bad-input code."""
+
+    def error(self, message: str) -> None:
+        self.print_usage(sys.stderr)
+        print(f"sgkit: error: {message}", file=sys.stderr)
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+def _print_json(data: dict) -> None:
+    print(json.dumps(data, indent=None))
+
+
+# --- sgkit plan --------------------------------------------------------------------------
+
+def plan_command(args: argparse.Namespace) -> int:
+    from .planner import solve_files
+
+    start = time.perf_counter()
+    result = solve_files(args.domain, args.problem, strategy=args.search,
+                         heuristic=args.heuristic, timeout=args.timeout,
+                         node_limit=args.node_limit)
+    total = time.perf_counter() - start
+    if args.json:
+        _print_json({"solved": result.solved, "plan": result.actions, "length": result.length,
+                     "cost": result.cost, "expanded": result.expanded,
+                     "generated": result.generated, "evaluated": result.evaluated,
+                     "time": total, "ground_time": result.ground_time,
+                     "search_time": result.search_time, "reason": result.reason})
+    elif result.solved:
+        print("\n".join(result.actions))
+        print(f"; cost = {result.cost:g} (length {result.length})")
+    else:
+        print(f"sgkit: no plan found ({result.reason})", file=sys.stderr)
+    return EXIT_OK if result.solved else EXIT_NO
+
+
+# --- sgkit validate ------------------------------------------------------------------------
+
+def validate_command(args: argparse.Namespace) -> int:
+    from .domains.pddlgym import load
+    from .pddl.parser import read_text
+    from .validate import parse_plan, validate_plan
+
+    domain, problem = load(args.domain, args.problem)
+    plan = parse_plan(read_text(args.plan), args.plan)
+    report = validate_plan(domain, problem, plan)
+    if args.json:
+        _print_json({"valid": report.valid, "goal_reached": report.goal_reached,
+                     "steps_applied": report.steps_applied, "failed_step": report.failed_step,
+                     "failure": report.failure, "cost": report.cost,
+                     "partial_completion": report.partial_completion})
+    elif report.valid:
+        print(f"plan valid: {len(plan)} steps, cost {report.cost:g}")
+    else:
+        print(f"plan invalid: {report.failure or 'the goal is not reached'} "
+              f"(partial completion {report.partial_completion:.2f})")
+    return EXIT_OK if report.valid else EXIT_NO
+
+
+# --- sgkit check ---------------------------------------------------------------------------
+
+def check_command(args: argparse.Namespace) -> int:
+    from .pddl.lexer import read_sexpr
+    from .pddl.parser import Parser, read_text
+
+    parser = Parser(args.domain)
+    domain = parser.domain(read_sexpr(read_text(args.domain), args.domain))
+    summary: dict = {"domain": domain.name, "requirements": list(domain.requirements),
+                     "types": [t.name for t in domain.types],
+                     "predicates": [p.name for p in domain.predicates],
+                     "actions": [a.name for a in domain.actions]}
+    warnings = list(parser.warnings)
+    if args.problem:
+        from .domains.pddlgym import load
+        from .grounding import ground
+
+        domain, problem = load(args.domain, args.problem)
+        task = ground(domain, problem)
+        summary.update(problem=problem.name, objects=len(problem.objects),
+                       init_facts=len(problem.init), ground_facts=len(task.facts),
+                       ground_operators=len(task.operators),
+                       grounding_time=round(task.statistics["ground_time"], 4))
+    if args.json:
+        _print_json({**summary, "warnings": warnings})
+    else:
+        for key, value in summary.items():
+            text = ", ".join(value) if isinstance(value, list) else value
+            print(f"{key:>17}: {text}")
+        for warning in warnings:
+            print(warning, file=sys.stderr)
+    return EXIT_OK
+
+
+# --- entry point ---------------------------------------------------------------------------
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _ArgumentParser(prog="sgkit", description="Task planning over PDDL and 3D scene graphs.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_ArgumentParser)
+
+    plan = commands.add_parser("plan", help="find a plan for a PDDL problem")
+    plan.add_argument("domain")
+    plan.add_argument("problem")
+    plan.add_argument("--search", default="lazy-gbfs", choices=SEARCH_CHOICES)
+    plan.add_argument("--heuristic", default="ff", choices=HEURISTIC_CHOICES)
+    plan.add_argument("--timeout", type=float, default=None, help="seconds (parse+ground+search)")
+    plan.add_argument("--node-limit", type=int, default=None, help="maximum expansions")
+    plan.add_argument("--json", action="store_true", help="print one JSON object")
+    plan.set_defaults(run=plan_command)
+
+    validate = commands.add_parser("validate", help="check a plan against a problem")
+    validate.add_argument("domain")
+    validate.add_argument("problem")
+    validate.add_argument("plan")
+    validate.add_argument("--json", action="store_true")
+    validate.set_defaults(run=validate_command)
+
+    check = commands.add_parser("check", help="parse (and ground) PDDL and summarise it")
+    check.add_argument("domain")
+    check.add_argument("problem", nargs="?")
+    check.add_argument("--json", action="store_true")
+    check.set_defaults(run=check_command)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    run: Callable[[argparse.Namespace], int] = args.run
+    try:
+        return run(args)
+    except PDDLError as error:
+        print(f"sgkit: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("sgkit: interrupted", file=sys.stderr)
+        return 130
+    except RecursionError:
+        print("sgkit: input nested too deeply to process", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as error:  # a bug in sgkit: still one line, and a distinct code
+        print(f"sgkit: internal error: {type(error).__name__}: {error}", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

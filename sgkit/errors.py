@@ -1,0 +1,32 @@
+"""The one exception type users of sgkit catch: a PDDL input that cannot be used.
+
+Every problem with a PDDL file (bad syntax, unknown names, wrong arity, unsupported
+features) is reported as a :class:`PDDLError` carrying the file, line and column, so that
+the CLI can print one line a person can act on instead of a Python traceback.
+"""
+
+from __future__ import annotations
+
+
+class PDDLError(Exception):
+    """A PDDL file (or string) that sgkit cannot read, with where and why."""
+
+    def __init__(self, message: str, file: str | None = None,
+                 line: int | None = None, column: int | None = None) -> None:
+        self.message = message
+        self.file = file
+        self.line = line
+        self.column = column
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        where = self.file or "<string>"
+        if self.line is not None:
+            where += f":{self.line}"
+            if self.column is not None:
+                where += f":{self.column}"
+        return f"{where}: {self.message}"
+
+
+class UnsupportedFeature(PDDLError):
+    """Valid PDDL that uses a construct sgkit does not implement (e.g. numeric fluents)."""

@@ -1,0 +1,417 @@
+"""Grounding: from a lifted domain and problem to a :class:`~sgkit.grounding.task.Task`.
+
+Naively, grounding tries every assignment of objects to every action's parameters: with 150
+blocks, ``stack ?x ?y`` alone has 22,500, most of them never applicable in any reachable
+state. Like Fast Downward's translator, sgkit grounds only what *relaxed reachability*
+allows: starting from the initial facts, an action instance is built only once all its
+positive preconditions are reachable facts, and its add effects become reachable in turn
+(delete effects are ignored, so this over-approximates what search can reach and never
+loses a plan). Predicates no action changes are *static*: they are checked while grounding
+and then folded away, so operators only mention facts that can change.
+
+The exploration is a join, as in a Datalog engine: when a fact is reached, each action
+precondition it can match is unified with it and the remaining preconditions are looked up
+in hash indexes of the facts reached so far (semi-naive evaluation: every instance is found
+when its last precondition arrives, never by re-scanning).
+"""
+
+from __future__ import annotations
+
+import gc
+import time
+from contextlib import contextmanager
+from collections import deque
+from operator import itemgetter
+from dataclasses import dataclass
+from typing import Callable
+
+from ..errors import PDDLError
+from ..pddl.model import TRUE, Atom, Domain, Increase, Problem, TypedName
+from ..pddl.parser import undeclared_constants
+from .normalize import (Conjunction, FlatEffect, ObjectsByType, bindings, disjunctive_normal_form,
+                        flatten_effect, substitute)
+from .task import ConditionalEffect, Operator, Task
+
+Fact = tuple[str, tuple[str, ...]]      # (predicate, arguments), e.g. ("on", ("a", "b"))
+GOAL_REACHED = ("goal-reached", ())
+
+
+def _type_predicate(types: tuple[str, ...]) -> str:
+    return "type:" + "|".join(types)
+
+
+def _fact_name(fact: Fact) -> str:
+    return "(" + " ".join((fact[0],) + fact[1]) + ")"
+
+
+@dataclass
+class _Rule:
+    """One conjunctive variant of one action, ready to be joined."""
+
+    action_name: str
+    action_parameters: tuple[str, ...]
+    variables: tuple[str, ...]                    # action parameters + existential ones
+    positive: list[Fact]                          # including type and static atoms
+    negative: list[Fact]
+    equalities: list[tuple[str, str, bool]]
+    effects: list[FlatEffect]
+    costs: list[Increase]
+    types: dict[str, set[str]]                    # type check of variables bound by atoms
+    # What the operator keeps, as (predicate, binding -> arguments) templates:
+    fluent_positive: list[tuple[str, Callable]]  # preconditions
+    fluent_negative: list[tuple[str, Callable]]
+    plain_add: list[tuple[str, Callable]]        # unconditional effects without forall
+    plain_delete: list[tuple[str, Callable]]
+    quantified_or_conditional: list[FlatEffect]   # the other effects
+
+
+class Grounder:
+    """Grounds one problem; keeps the intermediate tables a notebook may want to show."""
+
+    def __init__(self, domain: Domain, problem: Problem) -> None:
+        self.domain, self.problem = domain, problem
+        missing = undeclared_constants(domain) - {o.name for o in problem.objects}
+        if missing:
+            raise PDDLError(f"the domain's actions name {', '.join(sorted(missing))}, which "
+                            "the problem does not declare as objects", problem.source)
+        supertypes = domain.supertypes()
+        self.objects_by_type: ObjectsByType = {}
+        for obj in domain.constants + problem.objects:
+            for declared in obj.types:
+                for t in supertypes.get(declared, (declared, "object")):
+                    members = self.objects_by_type.setdefault(t, [])
+                    if obj.name not in members:
+                        members.append(obj.name)
+        changed = {fe.literal.atom.predicate for a in domain.actions
+                   for fe in flatten_effect(a.effect)[0]}
+        self.static = {p.name for p in domain.predicates if p.name not in changed}
+        self.init: set[Fact] = {(a.predicate, a.args) for a in problem.init}
+        self.costs = {(f.predicate, f.args): v for f, v in problem.numeric_init}
+        self.uses_costs = problem.metric is not None
+        self.rules = [rule for action in domain.actions for rule in self._rules(action)]
+
+    # --- preparing the join ------------------------------------------------------------
+
+    def _rules(self, action) -> list[_Rule]:
+        literals, costs = flatten_effect(action.effect)
+        rules = []
+        for conjunction in disjunctive_normal_form(action.precondition, self.objects_by_type):
+            rules.append(self._rule(action, conjunction, literals, costs))
+        return rules
+
+    def _rule(self, action, conjunction: Conjunction, effects, costs) -> _Rule:
+        parameters: tuple[TypedName, ...] = action.parameters + conjunction.parameters
+        positive: list[Fact] = []
+        negative, equalities = [], []
+        for atom, is_positive in conjunction.literals:
+            if atom.predicate == "=":
+                equalities.append((atom.args[0], atom.args[1], is_positive))
+            elif is_positive:
+                positive.append((atom.predicate, atom.args))
+            else:
+                negative.append((atom.predicate, atom.args))
+        # A variable no precondition binds is enumerated over its type by a type atom;
+        # the others are only checked against their type once bound.
+        bound = {a for _, args in positive for a in args}
+        types = {p.name: {o for t in p.types for o in self.objects_by_type.get(t, [])}
+                 for p in parameters if p.name in bound}
+        positive += [(_type_predicate(p.types), (p.name,)) for p in parameters if p.name not in bound]
+        fluent = [(p, _instantiator(t)) for p, t in positive
+                  if p not in self.static and not p.startswith("type:")]
+        return _Rule(action.name, tuple(p.name for p in action.parameters),
+                     tuple(p.name for p in parameters), positive, negative, equalities,
+                     effects, costs, types, fluent,
+                     [(p, _instantiator(t)) for p, t in negative if p not in self.static],
+                     *self._split_effects(effects))
+
+    @staticmethod
+    def _split_effects(effects: list[FlatEffect]):
+        plain = [e for e in effects if not e.variables and e.condition == TRUE]
+        return ([(e.literal.atom.predicate, _instantiator(e.literal.atom.args))
+                 for e in plain if not e.literal.negated],
+                [(e.literal.atom.predicate, _instantiator(e.literal.atom.args))
+                 for e in plain if e.literal.negated],
+                [e for e in effects if e not in plain])
+
+    def _join_order(self, rule: _Rule, first: int) -> list[tuple[int, tuple[int, ...]]]:
+        """After matching literal ``first``, the order to look up the others in.
+
+        Greedy: next, the literal with the most arguments already bound (best: all, a mere
+        membership test). Each entry is (literal index, positions bound at that point).
+        """
+        bound = {a for a in rule.positive[first][1] if a.startswith("?")}
+        remaining = [i for i in range(len(rule.positive)) if i != first]
+        order = []
+        while remaining:
+            def score(i: int) -> tuple[int, int]:
+                args = rule.positive[i][1]
+                free = sum(1 for a in args if a.startswith("?") and a not in bound)
+                return (free, -len(args))
+            best = min(remaining, key=score)
+            remaining.remove(best)
+            args = rule.positive[best][1]
+            order.append((best, tuple(k for k, a in enumerate(args)
+                                      if not a.startswith("?") or a in bound)))
+            bound |= {a for a in args if a.startswith("?")}
+        return order
+
+    # --- relaxed exploration -------------------------------------------------------------
+
+    def explore(self) -> tuple[set[Fact], list[tuple[_Rule, dict[str, str]]]]:
+        """All relaxed-reachable facts and action instances."""
+        plans = {}                 # (rule index, first literal) -> join order
+        triggers: dict[str, list[tuple[int, int]]] = {}
+        needed_indexes: dict[str, set[tuple[int, ...]]] = {}
+        for r, rule in enumerate(self.rules):
+            for i, (predicate, _) in enumerate(rule.positive):
+                plans[r, i] = self._join_order(rule, i)
+                triggers.setdefault(predicate, []).append((r, i))
+                for j, positions in plans[r, i]:
+                    needed_indexes.setdefault(rule.positive[j][0], set()).add(positions)
+        index: dict[tuple[str, tuple[int, ...]], dict[tuple[str, ...], list[tuple[str, ...]]]] = {
+            (p, pos): {} for p, all_pos in needed_indexes.items() for pos in all_pos}
+        index_by_predicate = {p: [(pos, index[p, pos]) for pos in all_pos]
+                              for p, all_pos in needed_indexes.items()}
+
+        queue: deque[Fact] = deque(self.init)
+        for t in {p for rule in self.rules for p, _ in rule.positive if p.startswith("type:")}:
+            types = t[len("type:"):].split("|")
+            queue.extend((t, (o,)) for o in sorted({o for ty in types
+                                                    for o in self.objects_by_type.get(ty, [])}))
+        reached: set[Fact] = set(queue)
+        found: set[tuple[int, tuple[str, ...]]] = set()
+        instances: list[tuple[_Rule, dict[str, str]]] = []
+        while queue:
+            fact = queue.popleft()
+            predicate, args = fact
+            for positions, table in index_by_predicate.get(predicate, ()):
+                table.setdefault(tuple(args[k] for k in positions), []).append(args)
+            for r, i in triggers.get(predicate, ()):
+                rule = self.rules[r]
+                start = _unify(rule.positive[i][1], args, {})
+                if start is None:
+                    continue
+                for binding in self._join(rule, plans[r, i], start, index):
+                    key = (r, tuple(binding[v] for v in rule.variables))
+                    if key in found or not self._constraints_hold(rule, binding):
+                        continue
+                    found.add(key)
+                    instances.append((rule, binding))
+                    for new in self._relaxed_adds(rule, binding):
+                        if new not in reached:
+                            reached.add(new)
+                            queue.append(new)
+        return reached, instances
+
+    def _join(self, rule: _Rule, order, start: dict[str, str], index) -> list[dict[str, str]]:
+        """Extend the binding ``start`` over the remaining literals, one literal at a time."""
+        partial = [start]
+        for j, positions in order:
+            predicate, terms = rule.positive[j]
+            table = index[predicate, positions]
+            extended = []
+            for binding in partial:
+                key = tuple([binding.get(terms[k], terms[k]) for k in positions])
+                for args in table.get(key, ()):
+                    new = _unify(terms, args, binding)
+                    if new is not None:
+                        extended.append(new)
+            partial = extended
+        return partial
+
+    def _constraints_hold(self, rule: _Rule, binding: dict[str, str]) -> bool:
+        for variable, allowed in rule.types.items():
+            if binding[variable] not in allowed:
+                return False
+        for a, b, equal in rule.equalities:
+            if (binding.get(a, a) == binding.get(b, b)) != equal:
+                return False
+        for predicate, terms in rule.negative:
+            if predicate in self.static and \
+                    (predicate, tuple(binding.get(t, t) for t in terms)) in self.init:
+                return False
+        return True
+
+    def _effect_bindings(self, effect: FlatEffect, binding: dict[str, str]):
+        if not effect.variables:
+            return [binding]
+        return [{**binding, **b} for b in bindings(effect.variables, self.objects_by_type)]
+
+    def _relaxed_adds(self, rule: _Rule, binding: dict[str, str]):
+        for predicate, instantiate in rule.plain_add:
+            yield predicate, instantiate(binding)
+        for effect in rule.quantified_or_conditional:
+            if effect.literal.negated:
+                continue
+            atom = effect.literal.atom
+            for b in self._effect_bindings(effect, binding):
+                yield atom.predicate, tuple(b.get(t, t) for t in atom.args)
+
+    # --- building the task ---------------------------------------------------------------
+
+    def task(self) -> Task:
+        start = time.perf_counter()
+        reached, instances = self.explore()
+        fluent = sorted((f for f in reached if f[0] not in self.static
+                         and not f[0].startswith("type:")), key=_fact_name)
+        ids = {fact: i for i, fact in enumerate(fluent)}
+        facts = [_fact_name(f) for f in fluent]
+        operators: dict[tuple, Operator] = {}
+        for rule, binding in instances:
+            op = self._operator(rule, binding, ids)
+            key = (op.name, op.pre, op.neg_pre, op.add, op.delete, op.conditional)
+            operators.setdefault(key, op)
+        ops = list(operators.values())
+        goal, goal_neg = self._goal(ids, facts, ops)
+        task = Task(self.problem.name, facts,
+                    frozenset(ids[f] for f in self.init if f in ids), goal, ops, goal_neg,
+                    tuple(o.name for o in self.domain.constants + self.problem.objects),
+                    self.uses_costs)
+        task.statistics.update(ground_time=time.perf_counter() - start,
+                               facts=len(facts), operators=len(ops))
+        return task
+
+    def _literal_ids(self, literals, ids) -> tuple[set[int], set[int]] | None:
+        """Fluent literals as (positive ids, negative ids); None if statically false."""
+        pos, neg = set(), set()
+        for fact, positive in literals:
+            predicate, args = fact
+            if predicate == "=":
+                if (args[0] == args[1]) != positive:
+                    return None
+            elif predicate in self.static:
+                if (fact in self.init) != positive:
+                    return None
+            elif fact in ids:
+                (pos if positive else neg).add(ids[fact])
+            elif positive:
+                return None              # an unreachable fact can never hold
+        return pos, neg
+
+    def _operator(self, rule: _Rule, binding: dict[str, str], ids) -> Operator:
+        def ground(terms):
+            return tuple([binding.get(t, t) for t in terms])
+
+        pre = (frozenset([ids[p, args(binding)] for p, args in rule.fluent_positive]),
+               frozenset([ids[f] for f in ((p, args(binding)) for p, args in rule.fluent_negative)
+                          if f in ids]))
+        add = {ids[p, args(binding)] for p, args in rule.plain_add}
+        delete = {ids[f] for f in ((p, args(binding)) for p, args in rule.plain_delete) if f in ids}
+        conditional = []
+        for effect in rule.quantified_or_conditional:
+            for b in self._effect_bindings(effect, binding):
+                atom = effect.literal.atom
+                fact = (atom.predicate, tuple(b.get(t, t) for t in atom.args))
+                if fact not in ids:
+                    continue         # deleting an unreachable fact changes nothing
+                fact_id = ids[fact]
+                for condition in self._conditions(effect, b, ids):
+                    if condition == ((), ()):
+                        (delete if effect.literal.negated else add).add(fact_id)
+                        continue
+                    change = frozenset({fact_id})
+                    conditional.append(ConditionalEffect(
+                        frozenset(condition[0]), frozenset(condition[1]),
+                        frozenset() if effect.literal.negated else change,
+                        change if effect.literal.negated else frozenset()))
+        name = "(" + " ".join((rule.action_name,) + ground(rule.action_parameters)) + ")"
+        return Operator(name, pre[0], frozenset(add), frozenset(delete - add),
+                        self._cost(rule, binding), pre[1], tuple(conditional),
+                        rule.action_name, ground(rule.action_parameters))
+
+    def _conditions(self, effect: FlatEffect, binding, ids):
+        """The satisfiable disjuncts of an effect's condition, as (pos ids, neg ids)."""
+        if effect.condition == TRUE:
+            return [((), ())]
+        result = []
+        for conjunction in disjunctive_normal_form(substitute(effect.condition, binding),
+                                                   self.objects_by_type, expand_exists=True):
+            literals = [((a.predicate, a.args), positive) for a, positive in conjunction.literals]
+            ids_of = self._literal_ids(literals, ids)
+            if ids_of is not None:
+                result.append((tuple(sorted(ids_of[0])), tuple(sorted(ids_of[1]))))
+        return [((), ())] if ((), ()) in result else result
+
+    def _cost(self, rule: _Rule, binding: dict[str, str]) -> float:
+        if not self.uses_costs:
+            return 1.0
+        total = 0.0
+        for increase in rule.costs:
+            if isinstance(increase.amount, Atom):
+                term = (increase.amount.predicate,
+                        tuple(binding.get(a, a) for a in increase.amount.args))
+                if term not in self.costs:
+                    raise PDDLError(f"the problem gives no value for {_fact_name(term)}, "
+                                    f"needed by action {rule.action_name}", self.problem.source)
+                total += self.costs[term]
+            else:
+                total += increase.amount
+        return total
+
+    def _goal(self, ids, facts: list[str], ops: list[Operator]) -> tuple[frozenset, frozenset]:
+        alternatives = []
+        for conjunction in disjunctive_normal_form(self.problem.goal, self.objects_by_type,
+                                                   expand_exists=True):
+            literals = [((a.predicate, a.args), positive) for a, positive in conjunction.literals]
+            ids_of = self._literal_ids(literals, ids)
+            if ids_of is not None:
+                alternatives.append(ids_of)
+        if len(alternatives) == 1:
+            return frozenset(alternatives[0][0]), frozenset(alternatives[0][1])
+        # No alternative: unreachable goal (a fact nobody adds). Several: FD's compilation.
+        reached_id = len(facts)
+        facts.append(_fact_name(GOAL_REACHED))
+        for k, (pos, neg) in enumerate(alternatives):
+            ops.append(Operator(f"(reach-goal-{k})", frozenset(pos), frozenset({reached_id}),
+                                frozenset(), 0.0, frozenset(neg), is_goal_test=True))
+        return frozenset({reached_id}), frozenset()
+
+
+def _instantiator(terms: tuple[str, ...]):
+    """A fast function from a binding to the ground arguments of ``terms``."""
+    if not terms:
+        return lambda binding: ()
+    if all(t.startswith("?") for t in terms):
+        get = itemgetter(*terms)
+        return (lambda binding: (get(binding),)) if len(terms) == 1 else get
+    return lambda binding: tuple([binding.get(t, t) for t in terms])
+
+
+def _unify(terms: tuple[str, ...], args: tuple[str, ...],
+           binding: dict[str, str]) -> dict[str, str] | None:
+    """``binding`` extended so that ``terms`` equals ``args``, or None if impossible."""
+    result = binding
+    for term, arg in zip(terms, args):
+        if term.startswith("?"):
+            value = result.get(term)
+            if value is None:
+                if result is binding:
+                    result = dict(binding)
+                result[term] = arg
+            elif value != arg:
+                return None
+        elif term != arg:
+            return None
+    return result
+
+
+@contextmanager
+def _without_garbage_collector():
+    """Pause the cycle collector while grounding allocates its many small objects.
+
+    Grounding 150 blocks creates hundreds of thousands of tuples, sets and dicts, none of
+    them cyclic; the collector would rescan them over and over and double grounding time.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def ground(domain: Domain, problem: Problem) -> Task:
+    """The ground task of ``problem``: see the module docstring for how."""
+    with _without_garbage_collector():
+        return Grounder(domain, problem).task()

@@ -1,0 +1,270 @@
+"""The delete relaxation: h_max, h_add (HSP) and h_FF (FF) with helpful actions (thesis 2.3).
+
+**The relaxation.** Pretend that operators never delete anything. Then a fact, once true,
+stays true, the set of true facts only grows, and no action ever hurts another: the
+*relaxed task* is easy to reason about. Its cheapest plan, h+, never costs more than a real
+plan (every real plan is also a relaxed plan), so h+ is an admissible estimate, but finding
+it is NP-hard. The three heuristics here approximate h+ cheaply. Negative preconditions
+and negative goals are dropped as well, and an operator with conditional effects becomes
+one *pseudo-action* per effect, whose preconditions are the operator's plus the effect's
+condition (Fast Downward's treatment). Pseudo-operators of disjunctive goals are ordinary
+zero-cost actions.
+
+**h_max and h_add** (Bonet & Geffner, "Planning as heuristic search", AIJ 2001; the HSP
+heuristic of thesis ref. [19]) give every fact ``p`` a cost ``c(p)``: 0 if ``p`` is true in
+the state, otherwise the cheapest way to add it,
+
+    c(p) = min over actions a adding p of  cost(a) + C(pre(a)),
+
+where the cost ``C`` of a set of facts is its **max** (h_max) or its **sum** (h_add), and
+h(state) = C(goal). h_max is admissible: any plan must at some point achieve its most
+expensive goal, and at that point it has paid at least for that goal's most expensive
+precondition chain, so C never exceeds h+ <= h*. h_add pretends that the facts of a set
+must be achieved independently; when two goals share a subgoal (both need the hand empty,
+say) it pays for the subgoal twice. So it can overestimate, which makes it inadmissible,
+but it sees every goal, not just the hardest one, and guides greedy search much better.
+
+**h_FF** (Hoffmann & Nebel, "The FF planning system", JAIR 2001; thesis ref. [20]) repairs
+the double counting by building an actual relaxed plan: starting from the goals, choose
+for each open fact its *best supporter* (the achiever of least h_add cost), add it to the
+plan and open its preconditions. Each action enters the plan once however many facts it
+serves, so the value, the plan's cost, is that of a real relaxed plan: h_max <= h+ <= h_FF
+<= h_add. The relaxed plan also names the *helpful actions* (Fast Downward's preferred
+operators): the plan's operators applicable right now, the moves that make progress.
+
+**Computing the costs.** The equations above are solved by fixed-point iteration, like
+Bellman-Ford shortest paths: start with 0 for the facts of the state and infinity for the
+rest, then repeatedly recompute every action's cost from its preconditions and every
+fact's cost from its achievers until nothing changes. After round k a fact's cost is the
+cheapest over support trees of depth <= k, so the rounds are the layers of the relaxed
+planning graph (:func:`relaxed_planning_graph`) and there are few of them. Each round is a
+handful of numpy operations over index arrays built once per task (:class:`RelaxedTask`),
+so a state with 45,000 operators costs milliseconds rather than a Python loop over them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from ..grounding.task import Operator, State, Task
+from .base import Heuristic
+
+Combine = Callable[..., np.ndarray]   # np.add or np.maximum, called as f(x, y, out=x)
+
+
+def relaxed_effect(op: Operator, facts: set[int] | frozenset[int]) -> frozenset[int]:
+    """What ``op`` adds when applied, ignoring deletes, where ``facts`` are true."""
+    added = set(op.add)
+    for effect in op.conditional:
+        if effect.pre <= facts:
+            added |= effect.add
+    return frozenset(added)
+
+
+def relaxed_planning_graph(task: Task, state: State) -> list[tuple[set[int], list[Operator]]]:
+    """The relaxed planning graph from ``state``, layer by layer, for showing on small tasks.
+
+    Layer k is (the facts first reached at layer k, the operators first applicable at layer
+    k): layer 0 holds the state's facts, and the facts of layer k+1 are those the operators
+    applicable so far add for the first time. The graph stops growing when a layer brings
+    no new fact; a goal fact never reached is unreachable even with deletes ignored.
+    Unit-cost h_max is the index of the first layer by which all goal facts are reached.
+    """
+    reached = set(state)
+    new_facts = set(state)
+    waiting = list(task.operators)
+    applicable: list[Operator] = []
+    layers = []
+    while new_facts:
+        first_applicable = [op for op in waiting if op.pre <= reached]
+        waiting = [op for op in waiting if not op.pre <= reached]
+        applicable += first_applicable
+        layers.append((new_facts, first_applicable))
+        added = set().union(*(relaxed_effect(op, reached) for op in applicable))
+        new_facts = added - reached
+        reached |= new_facts
+    return layers
+
+
+class RelaxedTask:
+    """The relaxed task as flat integer arrays, built once, and the cost fixed point.
+
+    The relaxed task has one pseudo-action per (operator, effect): the operator's own adds,
+    and each conditional effect separately. They are numbered by decreasing number of
+    preconditions, so that the preconditions can be stored *by column*:
+    ``pre_columns[j]`` holds the j-th precondition of every pseudo-action that has more
+    than j of them, and those pseudo-actions are exactly the first ``len(pre_columns[j])``.
+    Combining the precondition costs of all pseudo-actions is then one vectorised step per
+    column (blocks world has at most 3) instead of a loop over tens of thousands of actions.
+
+    The achievers go the other way, by fact: ``achievers`` lists pseudo-actions sorted by
+    the fact they add (then by operator), and the achievers of fact f are
+    ``achievers[achiever_offsets[f]:achiever_offsets[f + 1]]``. ``achieved`` are the facts
+    with at least one achiever and ``achieved_starts`` where each one's run begins, the
+    segments ``np.minimum.reduceat`` takes the minimum over.
+    """
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self.n_facts = len(task.facts)
+        # The pseudo-actions as flat lists of plain ints (cheap to build for 45k operators).
+        operator_of, pre_counts, pre_facts, add_counts, add_facts = [], [], [], [], []
+        for index, op in enumerate(task.operators):
+            effects = [(op.pre, op.add)] + [(op.pre | e.pre, e.add) for e in op.conditional]
+            for pre, add in effects:
+                if add:
+                    operator_of.append(index)
+                    pre_counts.append(len(pre))
+                    pre_facts += pre
+                    add_counts.append(len(add))
+                    add_facts += add
+        counts = np.array(pre_counts, dtype=np.intp)
+        order = np.argsort(-counts, kind="stable")     # new number i = old number order[i]
+        renumber = np.empty_like(order)
+        renumber[order] = np.arange(len(order))
+        self.operator_of = np.array(operator_of, dtype=np.intp)[order]
+        self.operator_cost = np.array([op.cost for op in task.operators], dtype=np.float64)
+        self.action_cost = self.operator_cost[self.operator_of]
+        # Column j: the j-th precondition of the pseudo-actions with more than j of them.
+        pre_facts_array = np.array(pre_facts, dtype=np.intp)
+        first_pre = (np.cumsum(counts) - counts)[order]
+        self.pre_columns = [pre_facts_array[first_pre[:np.count_nonzero(counts > j)] + j]
+                            for j in range(int(counts.max(initial=0)))]
+
+        fact = np.array(add_facts, dtype=np.intp)
+        action = renumber[np.repeat(np.arange(len(order)), add_counts)]
+        by_fact = np.lexsort((action, self.operator_of[action], fact))
+        self.achievers = action[by_fact]
+        per_fact = np.bincount(fact, minlength=self.n_facts)
+        self.achiever_offsets = np.concatenate(([0], np.cumsum(per_fact)))
+        self.achieved = np.flatnonzero(per_fact)
+        self.achieved_starts = self.achiever_offsets[self.achieved]
+        self.goal = np.array(sorted(task.goal), dtype=np.intp)
+
+    @property
+    def n_actions(self) -> int:
+        return len(self.operator_of)
+
+    def preconditions(self, action: int) -> list[int]:
+        """The preconditions of one pseudo-action: its row of the column table."""
+        return [int(column[action]) for column in self.pre_columns if action < len(column)]
+
+    def over_preconditions(self, fact_values: np.ndarray, combine: Combine) -> np.ndarray:
+        """Each pseudo-action's sum (``np.add``) or max (``np.maximum``) of ``fact_values``
+        over its preconditions; 0 for an action without any."""
+        result = np.zeros(self.n_actions, dtype=fact_values.dtype)
+        for column in self.pre_columns:
+            rows = result[:len(column)]          # a view: the actions with this column
+            combine(rows, fact_values[column], out=rows)
+        return result
+
+    def fact_costs(self, state: State,
+                   combine: Combine) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Solve the cost equations for ``state`` (``np.add``: h_add, ``np.maximum``: h_max).
+
+        Returns (fact costs, fact levels, pseudo-action costs). A fact's *level* is the
+        round in which it got its final cost (0 for the state's facts); its best supporter
+        always has preconditions of lower level, which keeps relaxed plans free of cycles.
+        """
+        cost = np.full(self.n_facts, math.inf)
+        cost[np.fromiter(state, dtype=np.intp, count=len(state))] = 0.0
+        level = np.zeros(self.n_facts, dtype=np.intp)
+        round_ = 0
+        while True:
+            round_ += 1
+            action_cost = self.over_preconditions(cost, combine)
+            action_cost += self.action_cost
+            best = np.minimum.reduceat(action_cost[self.achievers], self.achieved_starts)
+            improved = best < cost[self.achieved]
+            if not improved.any():
+                return cost, level, action_cost
+            facts = self.achieved[improved]
+            cost[facts] = best[improved]
+            level[facts] = round_
+
+    def relaxed_plan(self, state: State) -> tuple[list[Operator], float]:
+        """FF's relaxed plan from h_add best supporters, in a valid order, and its cost.
+
+        The plan lists operators by the level of their pseudo-actions, so each one comes
+        after the supporters of its preconditions. An operator whose different conditional
+        effects are needed at different levels is listed once per level; its cost, like
+        every operator's, counts once. An unreachable goal gives ([], inf).
+        """
+        cost, level, action_cost = self.fact_costs(state, np.add)
+        if not np.isfinite(cost[self.goal]).all():
+            return [], math.inf
+        action_level = self.over_preconditions(level, np.maximum)
+        chosen: set[int] = set()
+        done: set[int] = set(state)
+        open_facts = [int(f) for f in self.goal]
+        while open_facts:
+            fact = open_facts.pop()
+            if fact in done:
+                continue
+            done.add(fact)
+            achievers = self.achievers[self.achiever_offsets[fact]:self.achiever_offsets[fact + 1]]
+            cheapest = achievers[action_cost[achievers] == cost[fact]]
+            # Of the cheapest, the first of lowest level (further ties: the operator order).
+            supporter = int(cheapest[np.argmin(action_level[cheapest])])
+            chosen.add(supporter)
+            open_facts += self.preconditions(supporter)
+        steps = sorted({(int(action_level[a]), int(self.operator_of[a])) for a in chosen})
+        plan = [self.task.operators[index] for _, index in steps]
+        used = np.unique(self.operator_of[list(chosen)])
+        return plan, float(self.operator_cost[used].sum())
+
+
+class HMax(Heuristic):
+    """h_max: the cost of the most expensive goal fact (Bonet & Geffner 2001). Admissible."""
+
+    name = "max"
+    admissible = True
+
+    def __init__(self, task: Task) -> None:
+        super().__init__(task)
+        self.relaxed = RelaxedTask(task)
+
+    def __call__(self, state: State) -> float:
+        cost, _, _ = self.relaxed.fact_costs(state, np.maximum)
+        return float(cost[self.relaxed.goal].max(initial=0.0))
+
+
+class HAdd(Heuristic):
+    """h_add: the sum of the goal facts' costs, HSP's heuristic (Bonet & Geffner 2001)."""
+
+    name = "add"
+
+    def __init__(self, task: Task) -> None:
+        super().__init__(task)
+        self.relaxed = RelaxedTask(task)
+
+    def __call__(self, state: State) -> float:
+        cost, _, _ = self.relaxed.fact_costs(state, np.add)
+        return float(cost[self.relaxed.goal].sum())
+
+
+class HFF(Heuristic):
+    """h_FF: the cost of a relaxed plan, with its helpful actions (Hoffmann & Nebel 2001)."""
+
+    name = "ff"
+
+    def __init__(self, task: Task) -> None:
+        super().__init__(task)
+        self.relaxed = RelaxedTask(task)
+
+    def relaxed_plan(self, state: State) -> list[Operator]:
+        """The relaxed plan h_FF counts: applied in order, ignoring deletes, it reaches the
+        goal from ``state`` (empty if the goal is unreachable or already true)."""
+        return self.relaxed.relaxed_plan(state)[0]
+
+    def __call__(self, state: State) -> float:
+        return self.relaxed.relaxed_plan(state)[1]
+
+    def evaluate(self, state: State) -> tuple[float, list[Operator]]:
+        """h_FF and the helpful actions: the relaxed plan's operators applicable in ``state``,
+        in plan order."""
+        plan, value = self.relaxed.relaxed_plan(state)
+        return value, list(dict.fromkeys(op for op in plan if op.applicable(state)))

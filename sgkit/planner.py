@@ -1,0 +1,50 @@
+"""The whole pipeline in one call: parse, ground, search (thesis 2.1-2.3, Figure 4's phases).
+
+``solve_files`` is what ``sgkit plan`` runs; ``solve`` does the same on parsed values, for
+notebooks and for the learning code, which builds reduced problems in memory.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from .domains.pddlgym import load
+from .grounding import Task, ground
+from .heuristics import make_heuristic
+from .pddl import Domain, Problem
+from .search import search
+from .search.result import Budget, PlanResult
+
+DEFAULT_SEARCH = "lazy-gbfs"
+DEFAULT_HEURISTIC = "ff"
+UNINFORMED = {"bfs", "ucs"}
+
+
+def solve_task(task: Task, strategy: str = DEFAULT_SEARCH, heuristic: str = DEFAULT_HEURISTIC,
+               timeout: float | None = None, node_limit: int | None = None) -> PlanResult:
+    """Search a ground task with a strategy and heuristic given by name."""
+    h = None if strategy in UNINFORMED else make_heuristic(heuristic, task)
+    return search(task, strategy, h, Budget(timeout, node_limit))
+
+
+def solve(domain: Domain, problem: Problem, strategy: str = DEFAULT_SEARCH,
+          heuristic: str = DEFAULT_HEURISTIC, timeout: float | None = None,
+          node_limit: int | None = None) -> PlanResult:
+    """Ground and search; the result's ``ground_time`` says how long grounding took.
+
+    The time limit covers grounding and search together, as a planner's does.
+    """
+    start = time.perf_counter()
+    task = ground(domain, problem)
+    ground_time = time.perf_counter() - start
+    remaining = None if timeout is None else max(0.0, timeout - ground_time)
+    result = solve_task(task, strategy, heuristic, remaining, node_limit)
+    result.ground_time = ground_time
+    return result
+
+
+def solve_files(domain_file: str | Path, problem_file: str | Path, **options) -> PlanResult:
+    """Parse two PDDL files (PDDLGym action predicates are dropped) and :func:`solve`."""
+    domain, problem = load(domain_file, problem_file)
+    return solve(domain, problem, **options)
