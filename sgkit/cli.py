@@ -1,8 +1,8 @@
 """The ``sgkit`` command line: ``plan``, ``validate`` and ``check``.
 
 Exit codes are a contract other tools rely on: 0 when the command succeeded (a plan was
-found, a plan is valid, a file parses), 1 when the answer is "no" (no plan within the
-limits, an invalid plan), 2 on bad input, with one line on stderr naming file:line:col.
+found, a plan is valid and harms nothing, a file parses), 1 when the answer is "no" (no
+plan within the limits, an invalid or harmful plan), 2 on bad input, with one line on stderr naming file:line:col.
 No Python traceback reaches the user.
 """
 
@@ -64,22 +64,38 @@ def plan_command(args: argparse.Namespace) -> int:
 def validate_command(args: argparse.Namespace) -> int:
     from .domains.pddlgym import load
     from .pddl.parser import read_text
-    from .validate import parse_plan, validate_plan
+    from .validate import parse_constraint, parse_plan, validate_plan
 
     domain, problem = load(args.domain, args.problem)
     plan = parse_plan(read_text(args.plan), args.plan)
-    report = validate_plan(domain, problem, plan)
+    constraints = [parse_constraint(*_named_formula(text), domain, problem, when)
+                   for when, texts in (("final", args.final), ("always", args.always))
+                   for text in texts]
+    report = validate_plan(domain, problem, plan, constraints)
     if args.json:
         _print_json({"valid": report.valid, "goal_reached": report.goal_reached,
                      "steps_applied": report.steps_applied, "failed_step": report.failed_step,
                      "failure": report.failure, "cost": report.cost,
-                     "partial_completion": report.partial_completion})
+                     "partial_completion": report.partial_completion,
+                     "harmful": report.harmful, "harms": report.harms,
+                     "preexisting": report.preexisting})
     elif report.valid:
         print(f"plan valid: {len(plan)} steps, cost {report.cost:g}")
     else:
-        print(f"plan invalid: {report.failure or 'the goal is not reached'} "
+        print(f"plan invalid: {report.failure} "
               f"(partial completion {report.partial_completion:.2f})")
-    return EXIT_OK if report.valid else EXIT_NO
+    if not args.json:
+        for name in report.harms:
+            print(f"harm: the plan violates '{name}'")
+    return EXIT_OK if report.valid and not report.harmful else EXIT_NO
+
+
+def _named_formula(text: str) -> tuple[str, str]:
+    """``"fridge-closed=(not (opened fridge1))"`` as its name and formula."""
+    name, separator, formula = text.partition("=")
+    if not separator or not name.strip() or not formula.strip():
+        raise PDDLError(f"a constraint is written NAME=FORMULA, not '{text}'", "<command line>")
+    return name.strip(), formula.strip()
 
 
 # --- sgkit check ---------------------------------------------------------------------------
@@ -136,6 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("domain")
     validate.add_argument("problem")
     validate.add_argument("plan")
+    validate.add_argument("--final", action="append", default=[], metavar="NAME=FORMULA",
+                          help="do-no-harm constraint that must hold where the plan ends")
+    validate.add_argument("--always", action="append", default=[], metavar="NAME=FORMULA",
+                          help="do-no-harm constraint that must hold in every state")
     validate.add_argument("--json", action="store_true")
     validate.set_defaults(run=validate_command)
 

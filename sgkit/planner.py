@@ -13,18 +13,20 @@ from .domains.pddlgym import load
 from .grounding import Task, ground
 from .heuristics import make_heuristic
 from .pddl import Domain, Problem
-from .search import search
+from .search import TAKES_HEURISTIC, search
 from .search.result import Budget, PlanResult
 
 DEFAULT_SEARCH = "lazy-gbfs"
 DEFAULT_HEURISTIC = "ff"
-UNINFORMED = {"bfs", "ucs"}
 
 
 def solve_task(task: Task, strategy: str = DEFAULT_SEARCH, heuristic: str = DEFAULT_HEURISTIC,
                timeout: float | None = None, node_limit: int | None = None) -> PlanResult:
-    """Search a ground task with a strategy and heuristic given by name."""
-    h = None if strategy in UNINFORMED else make_heuristic(heuristic, task)
+    """Search a ground task with a strategy and heuristic given by name.
+
+    Strategies that take no heuristic (bfs, ucs, regression) ignore ``heuristic``.
+    """
+    h = make_heuristic(heuristic, task) if strategy in TAKES_HEURISTIC else None
     return search(task, strategy, h, Budget(timeout, node_limit))
 
 
