@@ -173,14 +173,25 @@ class Grounder:
         index_by_predicate = {p: [(pos, index[p, pos]) for pos in all_pos]
                               for p, all_pos in needed_indexes.items()}
 
-        queue: deque[Fact] = deque(self.init)
-        for t in {p for rule in self.rules for p, _ in rule.positive if p.startswith("type:")}:
+        queue: deque[Fact] = deque(sorted(self.init))   # sorted: the same order every run
+        for t in sorted({p for rule in self.rules for p, _ in rule.positive
+                         if p.startswith("type:")}):
             types = t[len("type:"):].split("|")
             queue.extend((t, (o,)) for o in sorted({o for ty in types
                                                     for o in self.objects_by_type.get(ty, [])}))
         reached: set[Fact] = set(queue)
         found: set[tuple[int, tuple[str, ...]]] = set()
         instances: list[tuple[_Rule, dict[str, str]]] = []
+        for r, rule in enumerate(self.rules):
+            # No positive literal to trigger it (no parameters, no positive precondition):
+            # the rule's one instance is applicable from the start, if at all.
+            if not rule.positive and self._constraints_hold(rule, {}):
+                found.add((r, ()))
+                instances.append((rule, {}))
+                for new in self._relaxed_adds(rule, {}):
+                    if new not in reached:
+                        reached.add(new)
+                        queue.append(new)
         while queue:
             fact = queue.popleft()
             predicate, args = fact

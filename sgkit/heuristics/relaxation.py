@@ -78,15 +78,16 @@ def relaxed_planning_graph(task: Task, state: State) -> list[tuple[set[int], lis
     waiting = list(task.operators)
     applicable: list[Operator] = []
     layers = []
-    while new_facts:
+    while True:
         first_applicable = [op for op in waiting if op.pre <= reached]
         waiting = [op for op in waiting if not op.pre <= reached]
         applicable += first_applicable
         layers.append((new_facts, first_applicable))
         added = set().union(*(relaxed_effect(op, reached) for op in applicable))
         new_facts = added - reached
+        if not new_facts:
+            return layers
         reached |= new_facts
-    return layers
 
 
 class RelaxedTask:

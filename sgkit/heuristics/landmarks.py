@@ -1,0 +1,164 @@
+"""Fact landmarks and the landmark-count heuristic h_LM (thesis 2.3; LAMA's heuristic).
+
+A *landmark* is a fact that is true at some point of every plan (Hoffmann, Porteous &
+Sebastia, "Ordered landmarks in planning", JAIR 2004). The goal facts are landmarks, and
+so, in blocks world, is ``(holding b1)`` when ``(on b1 b2)`` is a goal and b1 is not held:
+whatever the plan, it has to pick b1 up. Counting the landmarks a state still has to pass
+through gives the heuristic of LAMA (Richter & Westphal, "The LAMA planner", JAIR 2010).
+
+**Finding landmarks by backchaining** (the idea of Zhu & Givan's and of RHW's methods,
+kept to its simplest sound form). Take a landmark q not true initially. In every plan,
+the first time q becomes true, some operator adds it, and that operator was applicable in
+a state where q had never been true. So it is among q's *first achievers*: the achievers
+whose preconditions are reachable from the initial state, under the delete relaxation, by
+operators that never add q. Whatever every first achiever requires must be true right
+before q first becomes true: a fact in the precondition of *all* first achievers is
+itself a landmark p, and p is *greedy-necessarily ordered* before q (p ->gn q). Starting
+from the goals and repeating this for every new landmark finds the landmark graph. Each
+step is one relaxed exploration, done with the arrays of
+:class:`~sgkit.heuristics.relaxation.RelaxedTask`. Conditional effects count as achievers
+with the effect's condition added to the precondition; negative preconditions are ignored
+(which only makes the reachable set larger, so no false landmark can come of it).
+
+**Counting, from the state alone.** LAMA counts the landmarks not yet *accepted* along the
+path that reached a state, which needs the path. sgkit's heuristics see only the state,
+so acceptance is inferred from the orderings instead: p ->gn q means p was true right
+before q first became true, on every path from the initial state. So a landmark is
+*accepted* in a state if it, or any landmark ordered after it (transitively), is true
+there. The value counts the landmarks false in the state that are either not accepted,
+or still *required*: goals, and greedy-necessary predecessors of a landmark that is not
+accepted (as LAMA does). This is an honest approximation: a landmark that was true and
+lost, with nothing after it true yet, is counted again, and one whose successor happens
+to be true is taken as reached. At a goal state every landmark is accepted and the value
+is 0. The count is not admissible (a single action can reach several landmarks).
+
+**Dead ends** are recognised as the delete relaxation does: ``math.inf`` when some goal
+fact is relaxed-unreachable from the state. (An unreachable non-goal landmark proves
+nothing from the state alone: it may already have served its purpose.)
+
+**Preferred operators**: the applicable operators that make a counted landmark true.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..grounding.task import Operator, State, Task
+from .base import Heuristic
+from .relaxation import RelaxedTask
+
+
+def relaxed_reachable(relaxed: RelaxedTask, state: State, forbidden: int | None = None
+                      ) -> np.ndarray:
+    """Which facts are reachable from ``state`` ignoring deletes (and negative
+    preconditions), when no action may add ``forbidden``: a boolean array by fact."""
+    missing = np.ones(relaxed.n_facts)               # 1.0: not reached (yet)
+    missing[np.fromiter(state, dtype=np.intp, count=len(state))] = 0.0
+    while True:
+        action_missing = relaxed.over_preconditions(missing, np.maximum)
+        added = np.minimum.reduceat(action_missing[relaxed.achievers], relaxed.achieved_starts)
+        new = relaxed.achieved[(added == 0.0) & (missing[relaxed.achieved] == 1.0)]
+        if forbidden is not None:
+            new = new[new != forbidden]
+        if len(new) == 0:
+            return missing == 0.0
+        missing[new] = 0.0
+
+
+@dataclass
+class LandmarkGraph:
+    """Fact landmarks of a task and their greedy-necessary orderings.
+
+    ``successors[p]`` are the landmarks q with p ->gn q: p is true right before q first
+    becomes true, on every path from the initial state.
+    """
+
+    landmarks: frozenset[int]
+    goal: frozenset[int]
+    successors: dict[int, frozenset[int]]
+
+    def predecessors(self) -> dict[int, set[int]]:
+        result: dict[int, set[int]] = {p: set() for p in self.landmarks}
+        for p, later in self.successors.items():
+            for q in later:
+                result[q].add(p)
+        return result
+
+
+def find_landmarks(task: Task, relaxed: RelaxedTask | None = None) -> LandmarkGraph:
+    """Backchain from the goals through shared preconditions of first achievers."""
+    relaxed = relaxed or RelaxedTask(task)
+    goal = frozenset(task.goal)
+    landmarks = set(goal)
+    successors: dict[int, set[int]] = {p: set() for p in goal}
+    todo = deque(sorted(goal - task.init))
+    while todo:
+        fact = todo.popleft()
+        reachable = relaxed_reachable(relaxed, task.init, forbidden=fact)
+        achievers = relaxed.achievers[relaxed.achiever_offsets[fact]:
+                                      relaxed.achiever_offsets[fact + 1]]
+        first = [relaxed.preconditions(int(a)) for a in achievers]
+        first = [set(pre) for pre in first if reachable[pre].all()]
+        if not first:
+            continue              # relaxed-unreachable: the task is unsolvable (h = inf)
+        for p in sorted(set.intersection(*first)):
+            successors.setdefault(p, set()).add(fact)
+            if p not in landmarks:
+                landmarks.add(p)
+                if p not in task.init:
+                    todo.append(p)
+    return LandmarkGraph(frozenset(landmarks), goal,
+                         {p: frozenset(q) for p, q in successors.items()})
+
+
+class LandmarkCount(Heuristic):
+    """h_LM: the landmarks a state still has to reach (Richter & Westphal 2010), counted
+    from the state alone (see the module docstring)."""
+
+    name = "lmcount"
+
+    def __init__(self, task: Task) -> None:
+        super().__init__(task)
+        self.relaxed = RelaxedTask(task)
+        self.graph = find_landmarks(task, self.relaxed)
+        self._predecessors = self.graph.predecessors()
+
+    def accepted(self, state: State) -> set[int]:
+        """The landmarks true in ``state`` or ordered (transitively) before one that is."""
+        result = set(self.graph.landmarks & state)
+        todo = list(result)
+        while todo:
+            for p in self._predecessors[todo.pop()]:
+                if p not in result:
+                    result.add(p)
+                    todo.append(p)
+        return result
+
+    def needed(self, state: State) -> set[int]:
+        """The landmarks counted in ``state``: false, and not accepted or required again."""
+        accepted = self.accepted(state)
+        successors = self.graph.successors
+        return {p for p in self.graph.landmarks - state
+                if p not in accepted or p in self.graph.goal
+                or not successors[p] <= accepted}
+
+    def __call__(self, state: State) -> float:
+        needed = self._needed_unless_dead_end(state)
+        return math.inf if needed is None else float(len(needed))
+
+    def evaluate(self, state: State) -> tuple[float, list[Operator]]:
+        """h_LM and the applicable operators that make a counted landmark true."""
+        needed = self._needed_unless_dead_end(state)
+        if needed is None:
+            return math.inf, []
+        return float(len(needed)), [op for op in self.task.applicable(state)
+                                    if not needed.isdisjoint(op.apply(state) - state)]
+
+    def _needed_unless_dead_end(self, state: State) -> set[int] | None:
+        if not relaxed_reachable(self.relaxed, state)[self.relaxed.goal].all():
+            return None
+        return self.needed(state)
