@@ -130,7 +130,10 @@ def test_every_pddlgym_domain_and_sample_problems_parse_and_round_trip(pddlgym_d
 @pytest.mark.slow
 def test_every_pddlgym_problem_parses_and_round_trips(pddlgym_dir):
     domains, problems = _check_pddlgym(pddlgym_dir, problems_per_folder=None)
-    assert domains == 70 and problems == 2882
+    accepted = [d.stem for d in _domains(pddlgym_dir) if d.stem not in REFUSED]
+    shipped = sum(len(list((pddlgym_dir / folder).glob("*.pddl")))
+                  for name in accepted for folder in (name, f"{name}_test"))
+    assert domains == 70 and problems == shipped > 2800
 
 
 def test_alfred_domain_names_undeclared_constants_resolved_by_problems(alfred_file):

@@ -15,13 +15,15 @@ name            strategy                                    complete?  optimal?
 ``ehc``         enforced hill-climbing, FF (``hill_climb``) no         no
 ``hc``          steepest-ascent hill-climbing               no         no
 ``idastar``     iterative-deepening A* (``idastar``)        yes        with admissible h
-``regression``  backward search over partial states, HSPr   yes        no (A* option: yes)
+``regression``  backward search over partial states, HSPr   yes*       no (A* option: yes)
 ==============  ==========================================  =========  =====================
 
 "Complete" here means: on a finite state space, finds a plan if one exists and otherwise
 returns ``reason="unsolvable"`` (provided the heuristic reports ``math.inf`` only for real
-dead ends). Every strategy returns a :class:`PlanResult`, honours a :class:`Budget`, and
-breaks ties first-in first-out, so the same task gives the same plan every time.
+dead ends). The asterisk: regression is complete on tasks without conditional effects;
+with them it may miss plans, and says ``"failed"`` instead of ``"unsolvable"``. Every
+strategy returns a :class:`PlanResult`, honours a :class:`Budget`, and breaks ties
+first-in first-out, so the same task gives the same plan every time.
 """
 
 from __future__ import annotations

@@ -40,16 +40,21 @@ def hill_climbing(task: Task, heuristic: Heuristic | None = None, budget: Budget
     """Steepest-ascent (or, with ``steepest=False``, first-choice) hill-climbing.
 
     Every move strictly lowers h, so no state is visited twice and no memory of visited
-    states is needed. Stops with ``"failed"`` when no successor is better. Without a
-    heuristic, :class:`~sgkit.heuristics.base.GoalCount` is used.
+    states is needed. Stops with ``"failed"`` when no successor is better, and, like
+    :func:`enforced_hill_climbing`, with ``"unsolvable"`` when h says the initial state is
+    a dead end. Without a heuristic, :class:`~sgkit.heuristics.base.GoalCount` is used.
     """
     h = heuristic or GoalCount(task)
     budget = budget or Budget()
     stats = SearchStats()
     stats.frontier(1)                       # only the current state is ever kept
     state, plan = task.init, []
+    if task.is_goal(state):
+        return stats.result("solved", plan)
     value = h(state)
     stats.evaluated += 1
+    if value == inf:
+        return stats.result("unsolvable")
     while not task.is_goal(state):
         if reason := budget.exceeded(stats.expanded):
             return stats.result(reason)

@@ -18,9 +18,15 @@ what ``o`` achieves is no longer required, its preconditions now are. Regression
 a partial state the initial state satisfies; the operators, in the order they were
 regressed *reversed*, form a plan executable forward from the initial state.
 
-Only *unconditional* effects count as achieving anything. An operator with conditional
-effects may still be used, but only if none of those effects could destroy part of ``P``
-had it fired, so the regression stays sound without reasoning about which ones fire.
+A *conditional* effect ``(when c e)`` fires only where ``c`` holds, so regression has to
+decide whether it fires (:func:`regress`). An effect that would destroy part of ``P``
+must not fire: its condition is required false, which a partial state can say only for a
+one-literal condition (ALFWorld's ``toggle``: ``(when (isOn ?o) (not (isOn ?o)))``); for a
+longer one the operator is not used. An effect that achieves part of ``P`` is made to
+fire: its condition joins the preconditions. Requiring *every* achieving effect at once
+keeps one regressed state per operator, and sound, but may miss plans that need only some
+of them; so on tasks with conditional effects regression is not complete, and an
+exhausted search reports ``"failed"`` rather than claiming ``"unsolvable"``.
 
 HSPr (Bonet & Geffner 2001) made regression fast with one observation: its heuristic
 needs the cost of reaching each fact *from the initial state*, and the initial state never
@@ -30,7 +36,11 @@ numbers (thesis 2.3: "6-7 times faster node expansion"). :class:`FactCosts` comp
 table with a Dijkstra-like sweep over facts (Knuth's generalisation to AND-OR graphs).
 The price, as thesis 2.3 notes, is *spurious* partial states: backward search happily
 builds conditions no reachable state satisfies (holding two blocks at once), which forward
-search never meets. Facts that must be false are not estimated (they count 0).
+search never meets. Their estimates look cheap, so without a filter the search drowns in
+them (a 5-block problem is not solved in seconds). HSPr's remedy, used here, is to discard
+every partial state requiring two facts of one *mutex group* (:mod:`sgkit.grounding.mutexes`,
+:class:`Mutexes`): no reachable state satisfies it, nor anything regressed from it.
+Facts that must be false are not estimated (they count 0).
 
 Thesis 3.2.3 uses the trajectory of partial states to label *important objects* (those
 named by facts on it); :class:`RegressionResult` therefore keeps the trajectory.
@@ -43,7 +53,8 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
-from ..grounding.task import Operator, Task
+from ..grounding.mutexes import mutex_groups
+from ..grounding.task import ConditionalEffect, Operator, Task
 from .common import SearchStats
 from .result import Budget, PlanResult
 
@@ -64,21 +75,79 @@ class RegressionResult(PlanResult):
 
 def regress(partial: PartialState, op: Operator) -> PartialState | None:
     """``partial`` regressed through ``op``; None if ``op`` is irrelevant, inconsistent, or
-    the result contradicts itself (a fact required both true and false)."""
+    the result contradicts itself (a fact required both true and false).
+
+    Without conditional effects: ``((true - add) | pre, (false - delete) | neg_pre)``. A
+    conditional effect that achieves part of ``partial`` is required to fire (its condition
+    is added); one that would destroy part of it is required not to (see the module
+    docstring); the others are irrelevant.
+    """
     true, false = partial
     removes = op.delete - op.add            # a fact both added and deleted ends up true
     if true & removes or false & op.add:
         return None                         # op would destroy part of the subgoal
-    if true.isdisjoint(op.add) and false.isdisjoint(removes):
-        return None                         # op achieves nothing the subgoal asks for
+    achieved_true, achieved_false = true & op.add, false & removes
+    needed_true, needed_false = op.pre, op.neg_pre
+    must_not_fire = []
     for effect in op.conditional:
-        if true & (effect.delete - op.add) or false & effect.add:
-            return None                     # a conditional effect might destroy part of it
-    new_true = (true - op.add) | op.pre
-    new_false = (false - removes) | op.neg_pre
+        deletes = effect.delete - op.add
+        if true & deletes or false & effect.add:
+            must_not_fire.append(effect)
+        elif true & effect.add or false & deletes:
+            achieved_true |= true & effect.add
+            achieved_false |= false & deletes
+            needed_true |= effect.pre
+            needed_false |= effect.neg_pre
+    if not achieved_true and not achieved_false:
+        return None                         # op achieves nothing the subgoal asks for
+    new_true = (true - achieved_true) | needed_true
+    new_false = (false - achieved_false) | needed_false
+    for effect in sorted(must_not_fire, key=_condition_size):
+        if effect.pre & new_false or effect.neg_pre & new_true:
+            continue                        # its condition is already required false
+        if _condition_size(effect) != 1:
+            return None                     # "not (a and b)" is no partial state
+        new_false |= effect.pre
+        new_true |= effect.neg_pre
     if not new_true.isdisjoint(new_false):
         return None
     return new_true, new_false
+
+
+def _condition_size(effect: ConditionalEffect) -> int:
+    return len(effect.pre) + len(effect.neg_pre)
+
+
+class Mutexes:
+    """Which facts can never be true together, for pruning spurious partial states.
+
+    Built from the task's mutex groups. A fact's *partners* (the facts sharing a group with
+    it) are collected the first time the fact is asked about: regression only asks about
+    the few facts each regression step adds to a partial state, while a table for all
+    facts of a 150-block task would hold millions of pairs.
+    """
+
+    def __init__(self, task: Task) -> None:
+        self.groups_of: dict[int, list[frozenset[int]]] = {}
+        for group in mutex_groups(task):
+            members = frozenset(group)
+            for fact in group:
+                self.groups_of.setdefault(fact, []).append(members)
+        self._partners: dict[int, frozenset[int]] = {}
+
+    def partners(self, fact: int) -> frozenset[int]:
+        """The facts mutex with ``fact``."""
+        found = self._partners.get(fact)
+        if found is None:
+            found = frozenset().union(*self.groups_of.get(fact, ())) - {fact}
+            self._partners[fact] = found
+        return found
+
+    def clash(self, facts: frozenset[int], among: frozenset[int] | None = None) -> bool:
+        """Whether two of ``facts`` are mutex. With ``among``, only pairs with one fact of
+        ``among`` are checked (the rest are known to be compatible)."""
+        return any(not self.partners(fact).isdisjoint(facts)
+                   for fact in (facts if among is None else among))
 
 
 class FactCosts:
@@ -86,8 +155,10 @@ class FactCosts:
 
     ``kind="add"`` sums the costs of an operator's preconditions (h_add: informative, not
     admissible); ``kind="max"`` takes their maximum (h_max: admissible, weaker). Relaxation
-    ignores deletes and negative preconditions; only unconditional adds count, matching
-    what regression can use. ``costs(facts)`` estimates a partial state (inf: unreachable).
+    ignores deletes and negative preconditions; a conditional effect counts as a separate
+    action needing the operator's preconditions and its condition, as in
+    :mod:`sgkit.heuristics.relaxation`. ``h(facts)`` estimates a partial state (inf:
+    unreachable).
     """
 
     def __init__(self, task: Task, kind: str = "add") -> None:
@@ -97,30 +168,34 @@ class FactCosts:
         self.cost = self._sweep(task)
 
     def _sweep(self, task: Task) -> list[float]:
-        """Dijkstra over facts: a fact is settled in order of cost; an operator fires once
-        its last precondition is settled, offering ``op.cost + combine(pre costs)``."""
+        """Dijkstra over facts: a fact is settled in order of cost; an action fires once
+        its last precondition is settled, offering ``cost + combine(pre costs)``."""
+        actions = [(op.pre, op.add, op.cost) for op in task.operators]
+        actions += [(op.pre | effect.pre, effect.add, op.cost)
+                    for op in task.operators for effect in op.conditional if effect.add]
         cost = [inf] * len(task.facts)
-        waiting = [len(op.pre) for op in task.operators]
+        waiting = [len(pre) for pre, _, _ in actions]
         users: dict[int, list[int]] = {}
-        for index, op in enumerate(task.operators):
-            for fact in op.pre:
+        for index, (pre, _, _) in enumerate(actions):
+            for fact in pre:
                 users.setdefault(fact, []).append(index)
         queue = [(0.0, fact) for fact in sorted(task.init)]
         for fact in task.init:
             cost[fact] = 0.0
         settled = set()
 
-        def fire(op: Operator) -> None:
-            pre_costs = [cost[fact] for fact in op.pre]
-            value = op.cost + (sum(pre_costs) if self.additive else max(pre_costs, default=0.0))
-            for fact in op.add:
+        def fire(pre: frozenset[int], add: frozenset[int], action_cost: float) -> None:
+            pre_costs = [cost[fact] for fact in pre]
+            value = action_cost + (sum(pre_costs) if self.additive
+                                   else max(pre_costs, default=0.0))
+            for fact in add:
                 if value < cost[fact]:
                     cost[fact] = value
                     heappush(queue, (value, fact))
 
-        for op in task.operators:
-            if not op.pre:
-                fire(op)
+        for action in actions:
+            if not action[0]:
+                fire(*action)
         while queue:
             _, fact = heappop(queue)
             if fact in settled:
@@ -129,7 +204,7 @@ class FactCosts:
             for index in users.get(fact, ()):
                 waiting[index] -= 1
                 if waiting[index] == 0:
-                    fire(task.operators[index])
+                    fire(*actions[index])
         return cost
 
     def __call__(self, facts: frozenset[int]) -> float:
@@ -146,24 +221,32 @@ def regression_plan(task: Task, budget: Budget | None = None, fact_costs: str = 
     fast, no cost guarantee); ``greedy=False`` by ``g + h`` (A*), where ``g`` is the cost
     of the operators regressed so far: with ``fact_costs="max"`` (admissible and
     consistent) the plan is optimal. Exact duplicates are detected; subsumed partial states
-    (supersets of ones already seen) are not, for simplicity. Complete: ``"unsolvable"``
-    once every reachable partial state has been expanded.
+    (supersets of ones already seen) are not, for simplicity. Partial states requiring two
+    mutex facts are pruned (:class:`Mutexes`), which loses no plan. Complete on tasks
+    without conditional effects: ``"unsolvable"`` once every partial state has been
+    expanded (with conditional effects, ``"failed"``: see the module docstring).
     """
     budget = budget or Budget()
     stats = SearchStats()
     h = FactCosts(task, fact_costs)
-    achievers: dict[int, list[Operator]] = {}   # fact -> operators adding it
-    removers: dict[int, list[Operator]] = {}    # fact -> operators making it false
+    mutexes = Mutexes(task)
+    achievers: dict[int, list[Operator]] = {}   # fact -> operators (maybe) adding it
+    removers: dict[int, list[Operator]] = {}    # fact -> operators (maybe) making it false
     for op in task.operators:
-        for fact in op.add:
+        adds, deletes = set(op.add), op.delete - op.add
+        for effect in op.conditional:
+            adds |= effect.add
+            deletes |= effect.delete - op.add
+        for fact in sorted(adds):
             achievers.setdefault(fact, []).append(op)
-        for fact in op.delete - op.add:
+        for fact in sorted(deletes):
             removers.setdefault(fact, []).append(op)
+    exhausted = "failed" if any(op.conditional for op in task.operators) else "unsolvable"
 
     goal: PartialState = (task.goal, task.goal_neg)
     h_goal = h(task.goal)
     stats.evaluated += 1
-    if h_goal == inf:
+    if h_goal == inf or mutexes.clash(task.goal):
         return _result(stats, "unsolvable")
     parents: dict[PartialState, tuple[PartialState, Operator] | None] = {goal: None}
     best_g = {goal: 0.0}
@@ -181,8 +264,8 @@ def regression_plan(task: Task, budget: Budget | None = None, fact_costs: str = 
         stats.expanded += 1
         for op in _relevant(partial, achievers, removers):
             child = regress(partial, op)
-            if child is None:
-                continue
+            if child is None or mutexes.clash(child[0], child[0] - partial[0]):
+                continue                    # irrelevant, inconsistent or spurious
             stats.generated += 1
             child_g = g + op.cost
             if child_g >= best_g.get(child, inf):
@@ -196,7 +279,7 @@ def regression_plan(task: Task, budget: Budget | None = None, fact_costs: str = 
             heappush(frontier, (child_h if greedy else child_g + child_h, child_h, next(tie),
                                 child_g, child))
         stats.frontier(len(frontier))
-    return _result(stats, "unsolvable")
+    return _result(stats, exhausted)
 
 
 def _relevant(partial: PartialState, achievers: dict[int, list[Operator]],
