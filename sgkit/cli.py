@@ -1,4 +1,4 @@
-"""The ``sgkit`` command line: ``plan``, ``validate`` and ``check``.
+"""The ``sgkit`` command line: ``plan``, ``validate``, ``check`` and ``sgplan generate``.
 
 Exit codes are a contract other tools rely on: 0 when the command succeeded (a plan was
 found, a plan is valid and harms nothing, a file parses), 1 when the answer is "no" (no
@@ -10,11 +10,19 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from typing import Callable, Sequence
 
 from .errors import PDDLError
+
+# Start-up is part of every plan's time. sgkit searches in one thread and its numpy code
+# (sgkit.heuristics.relaxation) never calls BLAS, yet numpy's OpenBLAS starts a worker
+# thread per core when imported: on a busy 2-core machine that alone adds ~0.05-0.1 s to
+# `sgkit plan` (benchmarks/planner_speed.py). Set before numpy is first imported; a value
+# the user chose wins.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
                   "hc", "regression"]
@@ -132,6 +140,38 @@ def check_command(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --- sgkit sgplan generate -------------------------------------------------------------------
+
+def sgplan_generate_command(args: argparse.Namespace) -> int:
+    from .domains.sgplan import check_tasks, write_tasks
+    from .domains.sgplan.generate import CACHE_DIR
+
+    out = args.out if args.out is not None else CACHE_DIR / f"seed-{args.seed}"
+    start = time.perf_counter()
+    specs = write_tasks(out, args.seed, args.limit, args.jobs, progress=True)
+    print(f"wrote {len(specs)} tasks to {out} in {time.perf_counter() - start:.1f} s")
+    if not args.check:
+        return EXIT_OK
+    checks = check_tasks(specs, args.jobs, progress=True)
+    failed = [c for c in checks if not c.ok]
+    for code in dict.fromkeys(c.task_type for c in checks):
+        mine = [c for c in checks if c.task_type == code]
+        times = [c.ground_time + c.search_time for c in mine]
+        print(f"{code:>5}: {len(mine)} tasks, plan time {sum(times) / len(times):.3f} s "
+              f"on average, {max(times):.3f} s at most")
+    for check in failed:
+        print(f"sgkit: {check.id}: {'; '.join(check.issues)}", file=sys.stderr)
+    print(f"{len(checks) - len(failed)} of {len(checks)} tasks solved with valid plans")
+    return EXIT_NO if failed else EXIT_OK
+
+
+def _positive(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
+    return value
+
+
 # --- entry point ---------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
@@ -164,6 +204,21 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("problem", nargs="?")
     check.add_argument("--json", action="store_true")
     check.set_defaults(run=check_command)
+
+    sgplan = commands.add_parser("sgplan", help="the SGPlan benchmark of AI2-THOR rooms")
+    sgplan_commands = sgplan.add_subparsers(dest="sgplan_command", required=True,
+                                            parser_class=_ArgumentParser)
+    generate = sgplan_commands.add_parser(
+        "generate", help="write the SGPlan tasks as PDDL (domain, problems, tasks.csv)")
+    generate.add_argument("--out", default=None,
+                          help="output folder (default: data/sgplan/tasks/seed-N)")
+    generate.add_argument("--seed", type=int, default=0)
+    generate.add_argument("--limit", type=_positive, default=None,
+                          help="at most this many tasks of each split and task type")
+    generate.add_argument("--jobs", type=_positive, default=1, help="worker processes")
+    generate.add_argument("--check", action="store_true",
+                          help="also plan every task and validate the plan")
+    generate.set_defaults(run=sgplan_generate_command)
     return parser
 
 

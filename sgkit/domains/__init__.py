@@ -1,5 +1,6 @@
 """Problem sources: domains written for sgkit and loaders for published benchmark formats.
 
 ``blocks`` generates the "many blocks in small piles" problems of PLOI's experiments
-(thesis 3.2); ``pddlgym`` reads PDDLGym's folders, whose domains list action predicates.
+(thesis 3.2); ``pddlgym`` reads PDDLGym's folders, whose domains list action predicates;
+``sgplan`` makes the SGPlan benchmark of AI2-THOR rooms (thesis 3.1).
 """
