@@ -1,9 +1,45 @@
 """Showing what sgkit computes: source code, scene graphs, plans and plots (thesis 2.2, 4).
 
 Notebooks import their display helpers from here, so that every notebook shows things the
-same way and none of them defines code another one needs.
+same way and none of them defines code another one needs:
+
+* ``source``: :func:`show_source`, a function's or module's code in a cell;
+* ``graphs``: :func:`draw_scene_graph`, a scene graph drawn layer by layer with matplotlib,
+  coloured by layer or by a score, and :func:`plan_nodes`, the nodes a plan touches;
+* ``scene3d``: :func:`draw_scene`, :func:`animate_plan`, :func:`static_html` and
+  :func:`show_scene`, the scene in 3D with meshcat and the robot walking a plan;
+* ``plots``: :func:`expansions_chart`, :func:`plan_time_chart`, :func:`training_curves`
+  and :func:`grouped_bars`, the planning diagnostics.
+
+``import sgkit.viz`` stays light: matplotlib and meshcat are imported only when one of
+their functions is first asked for.
 """
+
+from __future__ import annotations
+
+import importlib
 
 from .source import show_source
 
-__all__ = ["show_source"]
+_LAZY = {
+    "draw_scene_graph": "graphs", "plan_nodes": "graphs", "SceneDrawing": "graphs",
+    "draw_scene": "scene3d", "animate_plan": "scene3d", "static_html": "scene3d",
+    "show_scene": "scene3d",
+    "expansions_chart": "plots", "plan_time_chart": "plots", "training_curves": "plots",
+    "grouped_bars": "plots",
+}
+
+__all__ = ["show_source", *_LAZY]
+
+
+def __getattr__(name: str):
+    """Import a drawing function's module the first time the function is asked for."""
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -1,0 +1,137 @@
+"""Planning diagnostics as plots: search effort, pruning against plan time, training, benchmarks.
+
+The thesis argues with numbers drawn as figures: how many nodes a search expands with each
+heuristic (2.3), how planning time grows with the objects a problem keeps (Figure 12, and
+PLOI's incremental planning in 3.2), how a GNN's loss falls while it trains (4.2), and
+benchmark tables broken down by task type or planner (4.1). One function per kind of figure,
+each drawing into ``ax`` if given (so a notebook can put several side by side) or into a
+new figure, and returning the axes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.ticker import MaxNLocator
+
+from ..search.result import PlanResult
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+FAILED_HATCH = "//"      # bars of searches that found no plan
+
+
+def _axes(ax: Axes | None, size: tuple[float, float] = (6.0, 4.0)) -> Axes:
+    if ax is not None:
+        return ax
+    _, ax = plt.subplots(figsize=size)
+    return ax
+
+
+def expansions_chart(results: Mapping[str, PlanResult], ax: Axes | None = None,
+                     log: bool = True, title: str = "nodes expanded") -> Axes:
+    """One bar per heuristic (or strategy): the nodes its search expanded.
+
+    ``results`` maps a name to its :class:`PlanResult`. A search that found no plan gets a
+    hatched bar labelled with its reason, so a timeout does not pass for a cheap success.
+    Expansions span orders of magnitude between blind and informed search, so the axis is
+    logarithmic unless ``log=False``.
+    """
+    if not results:
+        raise ValueError("no results to plot")
+    ax = _axes(ax)
+    names = list(results)
+    # a log axis has no zero: a search that expanded nothing still gets a bar of height 1
+    counts = [max(results[n].expanded, 1) if log else results[n].expanded for n in names]
+    bars = ax.bar(names, counts, color="#4e79a7")
+    for bar, name in zip(bars, names):
+        result = results[name]
+        if not result.solved:
+            bar.set_hatch(FAILED_HATCH)
+            bar.set_facecolor("#bab0ac")
+        ax.annotate(f"{result.expanded}" if result.solved else result.reason,
+                    (bar.get_x() + bar.get_width() / 2, bar.get_height()),
+                    xytext=(0, 2), textcoords="offset points", ha="center", va="bottom",
+                    fontsize=8)
+    if log:
+        ax.set_yscale("log")
+    ax.set_ylabel("nodes expanded")
+    ax.set_title(title)
+    return ax
+
+
+def plan_time_chart(objects_kept: Sequence[float], seconds: Sequence[float],
+                    ax: Axes | None = None, label: str | None = None,
+                    log: bool = False) -> Axes:
+    """Planning time against the number of objects kept in the problem, as a line.
+
+    Call it once per method on the same ``ax`` (with a ``label`` each) to compare, say,
+    planning on the full problem with PLOI's pruned ones (thesis Figure 12). Points are
+    drawn in order of objects kept.
+    """
+    if len(objects_kept) != len(seconds):
+        raise ValueError(f"{len(objects_kept)} object counts but {len(seconds)} times")
+    ax = _axes(ax)
+    order = np.argsort(objects_kept, kind="stable")
+    ax.plot(np.asarray(objects_kept)[order], np.asarray(seconds)[order], marker="o",
+            label=label)
+    if log:
+        ax.set_yscale("log")
+    ax.set_xlabel("objects kept")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_ylabel("planning time (s)")
+    if label is not None:
+        ax.legend()
+    return ax
+
+
+def training_curves(history: Mapping[str, Sequence[float]], ax: Axes | None = None,
+                    log: bool = False, title: str = "training") -> Axes:
+    """One line per series of a training history, e.g. ``{"train": [...], "validation": [...]}``
+    with one loss per epoch; epochs are numbered from 1."""
+    if not history:
+        raise ValueError("the history is empty")
+    ax = _axes(ax)
+    for name, values in history.items():
+        ax.plot(range(1, len(values) + 1), values, label=name)
+    if log:
+        ax.set_yscale("log")
+    ax.set_xlabel("epoch")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_ylabel("loss")
+    ax.set_title(title)
+    ax.legend()
+    return ax
+
+
+def grouped_bars(table: "pd.DataFrame", category: str, group: str, value: str,
+                 ax: Axes | None = None, aggregate: str = "mean") -> Axes:
+    """Bars of ``value`` for each ``category`` (x axis), one coloured bar per ``group``.
+
+    ``table`` is long form, one row per run, as benchmark results are kept: e.g.
+    ``grouped_bars(runs, "task type", "planner", "time")``. Rows sharing a category and a
+    group are combined with ``aggregate`` ("mean", "median", "sum", ...). Categories and
+    groups keep the order in which they first appear.
+    """
+    missing = [c for c in (category, group, value) if c not in table.columns]
+    if missing:
+        raise ValueError(f"the table has no column {missing[0]!r}; it has "
+                         f"{', '.join(map(str, table.columns))}")
+    wide = table.pivot_table(index=category, columns=group, values=value, aggfunc=aggregate,
+                             sort=False)
+    ax = _axes(ax, (max(6.0, 0.9 * len(wide.index) * max(1, len(wide.columns)) ** 0.5), 4.0))
+    width = 0.8 / len(wide.columns)
+    x = np.arange(len(wide.index))
+    for i, name in enumerate(wide.columns):
+        ax.bar(x + (i - (len(wide.columns) - 1) / 2) * width, wide[name].to_numpy(), width,
+               label=str(name))
+    ax.set_xticks(x, [str(c) for c in wide.index])
+    ax.set_xlabel(category)
+    ax.set_ylabel(value if aggregate == "sum" else f"{value} ({aggregate})")
+    ax.legend(title=group)
+    return ax
