@@ -1,0 +1,214 @@
+"""Search one expansion at a time, for watching it happen (thesis 2.3).
+
+The strategies of :mod:`.uninformed` and :mod:`.best_first` run to the end as fast as they
+can and keep only what they need. To *see* a search, as :class:`~sgkit.widgets.SearchExplorer`
+shows it, every node must stay inspectable between expansions: the frontier with each
+node's ``g`` and ``h``, the closed list, and the search tree. :class:`SteppingSearch` keeps
+all of that and advances by one expansion per :meth:`~SteppingSearch.step`.
+
+The four textbook strategies differ in one thing only, the key that orders the frontier:
+
+=========  ======================  =====================================================
+strategy   frontier ordered by     goal tested when a node is
+=========  ======================  =====================================================
+``bfs``    depth (actions so far)  generated: nothing found later can be shallower
+``ucs``    ``g``                   expanded: a cheaper path may still turn up
+``astar``  ``g + h``, then ``h``   expanded, for the same reason
+``gbfs``   ``h``                   generated: greedy search does not care about cost
+=========  ======================  =====================================================
+
+Ties are broken first-in first-out, and each choice above is the one the fast strategies
+make, so a stepped search expands the same states in the same order as its fast twin and
+returns the same plan: a slow, transparent copy, not a different algorithm. UCS and A*
+move a node under a new parent when they find a cheaper path to it (the old queue entry
+is left behind and skipped as stale), so the tree always shows each state's best known
+path; BFS and GBFS never look at a state twice.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from heapq import heappop, heappush
+from itertools import count
+from math import inf
+from typing import Iterator
+
+from ..grounding.task import Operator, State, Task
+from ..heuristics.base import Blind, GoalCount, Heuristic
+
+STEPPABLE = ("bfs", "ucs", "astar", "gbfs")
+INFORMED = frozenset({"astar", "gbfs"})
+TEST_ON_GENERATION = frozenset({"bfs", "gbfs"})
+
+
+@dataclass
+class Node:
+    """A state the search has reached, with its best known path (``parent``, ``op``).
+
+    ``id`` numbers nodes in the order they were first generated, ``n0`` being the initial
+    state. ``h`` is None for the uninformed strategies, which never compute it.
+    """
+
+    id: int
+    state: State
+    g: float
+    depth: int
+    h: float | None = None
+    parent: int | None = None
+    op: Operator | None = None
+
+    @property
+    def label(self) -> str:
+        return f"n{self.id}"
+
+
+class SteppingSearch:
+    """One of :data:`STEPPABLE` strategies on ``task``, advanced by :meth:`step`.
+
+    ``status`` is ``"running"`` until the search ends ``"solved"`` or ``"unsolvable"``.
+    A* and GBFS use ``heuristic`` (by default the fast strategies' defaults: Blind for A*,
+    which keeps it optimal, GoalCount for GBFS); BFS and UCS take none.
+    """
+
+    def __init__(self, task: Task, strategy: str = "astar",
+                 heuristic: Heuristic | None = None) -> None:
+        if strategy not in STEPPABLE:
+            raise ValueError(f"cannot step search strategy '{strategy}': choose one of "
+                             f"{', '.join(STEPPABLE)}")
+        if heuristic is not None and strategy not in INFORMED:
+            raise ValueError(f"search strategy '{strategy}' takes no heuristic")
+        self.task, self.strategy = task, strategy
+        if strategy == "astar":
+            self.heuristic: Heuristic | None = heuristic or Blind(task)
+        elif strategy == "gbfs":
+            self.heuristic = heuristic or GoalCount(task)
+        else:
+            self.heuristic = None
+        self.nodes: dict[State, Node] = {}
+        self.by_id: list[Node] = []
+        self.closed: list[int] = []          # ids of expanded nodes, in expansion order
+        self.generated = 0
+        self.goal: Node | None = None
+        self.status = "running"
+        self._heap: list[tuple] = []
+        self._tie = count()
+        root = self._new_node(task.init, 0.0, 0, None, None)
+        if strategy in TEST_ON_GENERATION and task.is_goal(task.init):
+            self._finish(root)
+        elif root.h == inf:
+            self.status = "unsolvable"
+        else:
+            self._push(root)
+
+    # --- what the explorer shows --------------------------------------------------------
+
+    @property
+    def expanded(self) -> int:
+        return len(self.closed)
+
+    @property
+    def done(self) -> bool:
+        return self.status != "running"
+
+    def frontier(self) -> list[Node]:
+        """The nodes waiting to be expanded, in the order they will be (stale entries,
+        left behind by a cheaper path, are not shown)."""
+        return [self.by_id[entry[-1]] for entry in sorted(self._heap) if self._live(entry)]
+
+    def edges(self) -> list[tuple[int, int, str]]:
+        """The search tree as ``(parent id, child id, action)`` triples."""
+        return [(n.parent, n.id, n.op.name) for n in self.by_id if n.parent is not None]
+
+    def path(self, node: Node) -> list[Node]:
+        """The nodes from the root to ``node`` along the tree."""
+        nodes = [node]
+        while nodes[-1].parent is not None:
+            nodes.append(self.by_id[nodes[-1].parent])
+        return nodes[::-1]
+
+    @property
+    def plan(self) -> list[Operator]:
+        """The operators of the plan found (empty until the search is solved)."""
+        if self.goal is None:
+            return []
+        return [n.op for n in self.path(self.goal)[1:]]
+
+    def priority(self, node: Node) -> tuple[float, ...]:
+        """The key ordering the frontier: see the table in the module docstring."""
+        if self.strategy == "bfs":
+            return (node.depth,)
+        if self.strategy == "ucs":
+            return (node.g,)
+        if self.strategy == "astar":
+            return (node.g + node.h, node.h)
+        return (node.h,)
+
+    # --- searching ------------------------------------------------------------------------
+
+    def step(self) -> Node | None:
+        """Expand one node and return it; None once the search has ended (then ``status``
+        says how). UCS and A* recognise the goal when it comes off the frontier, which is
+        the call that returns None without expanding anything."""
+        while self.status == "running":
+            if not self._heap:
+                self.status = "unsolvable"
+                break
+            entry = heappop(self._heap)
+            if not self._live(entry):
+                continue
+            node = self.by_id[entry[-1]]
+            if self.strategy not in TEST_ON_GENERATION and self.task.is_goal(node.state):
+                self._finish(node)
+                break
+            self._expand(node)
+            return node
+        return None
+
+    def run(self, max_steps: int | None = None) -> int:
+        """Step until the search ends or ``max_steps`` expansions; the expansions made."""
+        steps = 0
+        while (max_steps is None or steps < max_steps) and self.step() is not None:
+            steps += 1
+        return steps
+
+    def __iter__(self) -> Iterator[Node]:
+        """The expanded nodes, one per iteration, until the search ends."""
+        while (node := self.step()) is not None:
+            yield node
+
+    def _expand(self, node: Node) -> None:
+        self.closed.append(node.id)
+        reopens = self.strategy in ("ucs", "astar")
+        for op, state in self.task.successors(node.state):
+            self.generated += 1
+            g = node.g + op.cost
+            known = self.nodes.get(state)
+            if known is not None:
+                if reopens and g < known.g and known.h != inf:
+                    known.g, known.depth, known.parent, known.op = g, node.depth + 1, node.id, op
+                    self._push(known)
+                continue
+            child = self._new_node(state, g, node.depth + 1, node.id, op)
+            if self.strategy in TEST_ON_GENERATION and self.task.is_goal(state):
+                self._finish(child)
+                return
+            if child.h != inf:              # a dead end stays in the tree, never queued
+                self._push(child)
+
+    def _new_node(self, state: State, g: float, depth: int, parent: int | None,
+                  op: Operator | None) -> Node:
+        h = self.heuristic(state) if self.heuristic is not None else None
+        node = Node(len(self.by_id), state, g, depth, h, parent, op)
+        self.nodes[state] = node
+        self.by_id.append(node)
+        return node
+
+    def _push(self, node: Node) -> None:
+        """Queue ``node``; the entry remembers its g, so that it can be told stale later."""
+        heappush(self._heap, (*self.priority(node), next(self._tie), node.g, node.id))
+
+    def _live(self, entry: tuple) -> bool:
+        return entry[-2] == self.by_id[entry[-1]].g
+
+    def _finish(self, node: Node) -> None:
+        self.goal, self.status = node, "solved"
