@@ -1,4 +1,5 @@
-"""The ``sgkit`` command line: ``plan``, ``validate``, ``check`` and ``sgplan generate``.
+"""The ``sgkit`` command line: ``plan``, ``validate``, ``check``, and the commands of the
+later packages (``sgplan generate``, ``house generate``, ``prune``, ``train``, ``bench``).
 
 Exit codes are a contract other tools rely on: 0 when the command succeeded (a plan was
 found, a plan is valid and harms nothing, a file parses), 1 when the answer is "no" (no
@@ -27,6 +28,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
                   "hc", "regression"]
 HEURISTIC_CHOICES = ["ff", "add", "max", "goalcount", "cea", "lmcount", "blind"]
+GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn"]        # sgkit.learning.guidance.GUIDANCE
+MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical"]   # ...planners.MODES
 EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
@@ -46,19 +49,31 @@ def _print_json(data: dict) -> None:
 # --- sgkit plan --------------------------------------------------------------------------
 
 def plan_command(args: argparse.Namespace) -> int:
-    from .planner import solve_files
-
     start = time.perf_counter()
-    result = solve_files(args.domain, args.problem, strategy=args.search,
-                         heuristic=args.heuristic, timeout=args.timeout,
-                         node_limit=args.node_limit)
+    extra: dict = {}
+    if args.guidance is None:
+        from .planner import solve_files
+
+        result = solve_files(args.domain, args.problem, strategy=args.search,
+                             heuristic=args.heuristic, timeout=args.timeout,
+                             node_limit=args.node_limit)
+    else:                                  # PLOI-style planning over object scores (issue 5)
+        from .domains.pddlgym import load
+        from .learning.planners import guided_plan
+
+        domain, problem = load(args.domain, args.problem)
+        result = guided_plan(domain, problem, args.guidance, args.model, args.mode,
+                             args.gamma, args.k, args.seed, args.timeout, args.search,
+                             args.heuristic, args.node_limit)
+        extra = {"objects_used": result.objects_used, "objects_total": result.objects_total,
+                 "iterations": result.iterations, "inference_time": result.inference_time}
     total = time.perf_counter() - start
     if args.json:
         _print_json({"solved": result.solved, "plan": result.actions, "length": result.length,
                      "cost": result.cost, "expanded": result.expanded,
                      "generated": result.generated, "evaluated": result.evaluated,
                      "time": total, "ground_time": result.ground_time,
-                     "search_time": result.search_time, "reason": result.reason})
+                     "search_time": result.search_time, "reason": result.reason, **extra})
     elif result.solved:
         print("\n".join(result.actions))
         print(f"; cost = {result.cost:g} (length {result.length})")
@@ -165,6 +180,37 @@ def sgplan_generate_command(args: argparse.Namespace) -> int:
     return EXIT_NO if failed else EXIT_OK
 
 
+# --- sgkit house generate, prune, train, bench: thin wrappers over the packages ----------
+
+def house_generate_command(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .domains.house.generate import house_generate_command as generate
+
+    return generate(Path(args.out), args.seed, args.limit)
+
+
+def prune_command(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .scenegraph.prune import prune_command as prune
+
+    return prune(Path(args.domain), Path(args.problem), Path(args.out))
+
+
+def train_command(args: argparse.Namespace) -> int:
+    from .learning.training import train_command as train
+
+    return train(args.arguments)
+
+
+def bench_command(args: argparse.Namespace) -> int:
+    from .bench.cli import bench_report_command, bench_run_command
+
+    command = bench_run_command if args.bench_command == "run" else bench_report_command
+    return command(args.arguments)
+
+
 def _positive(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -186,6 +232,14 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--timeout", type=float, default=None, help="seconds (parse+ground+search)")
     plan.add_argument("--node-limit", type=int, default=None, help="maximum expansions")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
+    guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
+    guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
+    guided.add_argument("--model", default=None, help="checkpoint for gnn/gat guidance")
+    guided.add_argument("--mode", choices=MODE_CHOICES, default="incremental")
+    guided.add_argument("--gamma", type=float, default=0.9,
+                        help="threshold decay (incremental) or threshold (one-shot)")
+    guided.add_argument("--k", type=_positive, default=50, help="objects kept by top-k")
+    guided.add_argument("--seed", type=int, default=0, help="seed of random guidance")
     plan.set_defaults(run=plan_command)
 
     validate = commands.add_parser("validate", help="check a plan against a problem")
@@ -219,11 +273,40 @@ def build_parser() -> argparse.ArgumentParser:
     generate.add_argument("--check", action="store_true",
                           help="also plan every task and validate the plan")
     generate.set_defaults(run=sgplan_generate_command)
+
+    house = commands.add_parser("house", help="building-scale houses of several real rooms")
+    house_commands = house.add_subparsers(dest="house_command", required=True,
+                                          parser_class=_ArgumentParser)
+    house_generate = house_commands.add_parser("generate", help="write the house task set")
+    house_generate.add_argument("--out", required=True, help="output folder")
+    house_generate.add_argument("--seed", type=int, default=0)
+    house_generate.add_argument("--limit", type=_positive, default=None)
+    house_generate.set_defaults(run=house_generate_command)
+
+    prune = commands.add_parser("prune", help="SCRUB-style rule-based pruning of a problem")
+    prune.add_argument("domain")
+    prune.add_argument("problem")
+    prune.add_argument("--out", required=True, help="file for the pruned problem")
+    prune.set_defaults(run=prune_command)
+
+    train = commands.add_parser("train", help="train an object-importance model (PLOI, GAT)",
+                                add_help=False)
+    train.set_defaults(run=train_command, passthrough=True)     # `sgkit train --help`
+
+    bench = commands.add_parser("bench", help="run and report the SGPlan benchmark",
+                                add_help=False)
+    bench.add_argument("bench_command", choices=["run", "report"])
+    bench.set_defaults(run=bench_command, passthrough=True)   # `sgkit bench run --help`
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args, rest = parser.parse_known_args(argv)
+    if getattr(args, "passthrough", False):     # train and bench parse their own options
+        args.arguments = rest
+    elif rest:
+        parser.error(f"unrecognized arguments: {' '.join(rest)}")
     run: Callable[[argparse.Namespace], int] = args.run
     try:
         return run(args)
@@ -235,6 +318,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except RecursionError:
         print("sgkit: input nested too deeply to process", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (ValueError, OSError) as error:      # an unknown name, a bad checkpoint, a bad path
+        print(f"sgkit: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as error:  # a bug in sgkit: still one line, and a distinct code
         print(f"sgkit: internal error: {type(error).__name__}: {error}", file=sys.stderr)

@@ -1,0 +1,17 @@
+"""Learning to plan: object importance with graph neural networks (thesis 2.4.2a, 3.2, 4.2).
+
+A classical planner slows down exponentially with objects that play no part in the task
+(thesis Figure 12). PLOI (Silver, Chitnis et al., 2021) trains a GNN to score each object's
+importance and plans on the objects that score high; the thesis adds a graph attention
+network that also scores relations, better labels from a regression planner, and spatial
+attributes. The package, one idea per module:
+
+* ``graphs``: a problem as PLOI's object graph (Figure 9), with spatial attributes (3.2.4),
+  and the vocabulary of types and predicates a model was trained on.
+* ``models``: PLOI's encode-process-decode GNN and the thesis's GAT (3.2.2).
+* ``training``: the weighted cross-entropy loss, early stopping, checkpoints, ``sgkit train``.
+* ``labels``: what to train on: greedy sufficient object sets, regression and plan labels.
+* ``guidance``: scorers over objects: the trained models, random guidance, K-NN to the goal.
+* ``planners``: planning over scores: incremental (PLOI's gamma schedule), one-shot, top-K.
+* ``suites``: the Blocks train/test suites of the thesis's experiments and PDDLGym folders.
+"""

@@ -1,0 +1,322 @@
+"""Planning over importance scores: PLOI's incremental planner and its variants (thesis 2.4.2a).
+
+Given a score per object (:mod:`.guidance`), a planner keeps the objects that score high,
+plans on the *reduced* problem (:meth:`Problem.restrict`: PLOI's projective abstraction),
+and accepts a plan only if it is valid on the *full* problem
+(:func:`~sgkit.validate.validate_plan`): dropping objects can make a problem easier in
+ways the full problem does not allow, for instance a precondition ``(forall (?o) ...)``
+over fewer objects.
+
+* :func:`incremental`: PLOI. Keep the objects scoring at least ``gamma ** k``, and the
+  goal's objects always; if no valid plan is found, lower the threshold geometrically
+  (``k += 1``) and try again. Thresholds that would add no object are skipped. Once the
+  threshold passes below every score all objects are kept, so the planner is complete in
+  the limit (thesis 2.4.2a): given the time, it fails only where the plain planner fails.
+* :func:`one_shot`: one threshold and no recourse (thesis 3.2.3, "PLOI 1-shot" and
+  GAT-Regr in Table 9): fast when the scores are right, a failure when they are not.
+* :func:`top_k`: the ``k`` best-scoring objects besides the goal's (thesis 4.2.1, Figure 19):
+  how well a scorer *ranks* objects.
+* :func:`hierarchical`: on scene graphs, rooms first (as Hierarchical Mechanical Search
+  does, thesis 2.4.2b): a room scores as its best object; the incremental planner runs on
+  the best room's objects; if that fails, the best room is kept whole and the incremental
+  planner runs on the second room's objects, and so on.
+
+On scene-graph problems (the SGPlan and house domains) an object is useless without what
+supports it, so keeping an object also keeps its ancestors (receptacle, the bowl it is in,
+place, room), in the spirit of Taskography's SEEK, and the robot with where it stands is
+always kept; in a house, so are the doors on the way to every kept room
+(:func:`support_closure`, which reads the scene graph out of the init facts as
+:mod:`sgkit.scenegraph.prune` does).
+
+:func:`guided_plan` does everything from a guidance name, as ``sgkit plan --guidance``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field
+
+from ..errors import PDDLError
+from ..pddl import Domain, Problem
+from ..pddl.model import goal_objects
+from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve
+from ..scenegraph import SceneGraph, prune
+from ..search.result import PlanResult
+from ..validate import validate_plan
+from .guidance import make_scorer
+
+Closure = Callable[[set[str]], set[str]]
+MODES = ("incremental", "one-shot", "top-k", "hierarchical")
+
+
+@dataclass
+class GuidedResult(PlanResult):
+    """A :class:`PlanResult` summed over every planning attempt, plus what guidance did.
+
+    ``plan`` is the accepted plan (``actions`` gives it as strings); the search counters and
+    times add up all attempts. ``objects_used`` counts the objects of the last reduced
+    problem (goal objects included), ``iterations`` the planning attempts, ``thresholds``
+    the score threshold of each, ``invalid_plans`` the reduced plans the full problem
+    rejected. ``inference_time`` is the scorer's time, ``total_time`` everything.
+    """
+
+    objects_used: int = 0
+    objects_total: int = 0
+    iterations: int = 0
+    inference_time: float = 0.0
+    total_time: float = 0.0
+    invalid_plans: int = 0
+    thresholds: list[float] = field(default_factory=list)
+    kept: frozenset[str] = frozenset()
+
+
+# --- keeping what kept objects need ---------------------------------------------------------
+
+def is_scene_problem(domain: Domain) -> bool:
+    """Whether ``domain`` writes a scene graph that sgkit can read (SGPlan's, the house's)."""
+    return domain.name in prune.HIERARCHIES
+
+
+def support_closure(domain: Domain, problem: Problem) -> Closure:
+    """A function adding to a set of objects what they need to be of use.
+
+    For a scene-graph problem: the agents and the goal's objects (which every reduced
+    problem keeps), and everything the scene graph says these and the given objects need
+    (rules 2 and 3 of :mod:`sgkit.scenegraph.prune`): their ancestors, the doors on the way
+    to their rooms, their class objects. For any other problem the set is returned as it is.
+    """
+    try:
+        hierarchy = prune.hierarchy_of(domain)
+    except PDDLError:
+        return set
+    # The helpers of sgkit.scenegraph.prune, applied to a given set instead of its seeds.
+    parents = prune._parents(problem, hierarchy)
+    needs = prune._needs(problem, hierarchy, parents)
+    in_scene = set(parents) | {p for ps in parents.values() for p in ps}
+    supertypes = domain.supertypes()
+    agents = {o.name for o in problem.objects
+              if any(hierarchy.agent_type in supertypes.get(t, (t,)) for t in o.types)}
+    always = agents | goal_objects(problem.goal)
+
+    def closure(keep: set[str]) -> set[str]:
+        kept = prune._reach(set(keep) | always, needs)
+        doors = prune._door_paths(kept, agents, parents, problem, hierarchy)
+        kept = prune._reach(kept | doors, needs)
+        return kept | prune._attributes(kept, in_scene, problem)
+    return closure
+
+
+# --- one planning attempt --------------------------------------------------------------------
+
+class _Attempts:
+    """Plans on reduced problems, validates on the full one, and keeps the books."""
+
+    def __init__(self, domain: Domain, problem: Problem, timeout: float | None,
+                 strategy: str, heuristic: str, node_limit: int | None) -> None:
+        self.domain, self.problem = domain, problem
+        self.options = {"strategy": strategy, "heuristic": heuristic, "node_limit": node_limit}
+        self.deadline = None if timeout is None else time.perf_counter() + timeout
+        self.result = GuidedResult(False, reason="failed", objects_total=len(problem.objects))
+        self.tried: set[frozenset[str]] = set()
+
+    def out_of_time(self) -> bool:
+        return self.deadline is not None and time.perf_counter() >= self.deadline
+
+    def plan(self, keep: set[str], threshold: float) -> bool:
+        """Try the problem on ``keep``; True once a plan valid on the full problem is found.
+
+        A set tried before is not tried again.
+        """
+        key = frozenset(keep)
+        if key in self.tried:
+            return False
+        if self.out_of_time():
+            self.result.reason = "timeout"
+            return False
+        self.tried.add(key)
+        reduced = self.problem.restrict(keep, self.domain)
+        remaining = None if self.deadline is None else self.deadline - time.perf_counter()
+        found = solve(self.domain, reduced, timeout=remaining, **self.options)
+        self._count(found, reduced, threshold)
+        if not found.solved:
+            complete = len(reduced.objects) == len(self.problem.objects)
+            self.result.reason = (found.reason if found.reason != "unsolvable" or complete
+                                  else "failed")
+            return False
+        if not validate_plan(self.domain, self.problem, found.actions).valid:
+            self.result.invalid_plans += 1
+            self.result.reason = "failed"
+            return False
+        self.result.solved, self.result.plan, self.result.reason = True, found.plan, "solved"
+        return True
+
+    def _count(self, found: PlanResult, reduced: Problem, threshold: float) -> None:
+        result = self.result
+        result.iterations += 1
+        result.thresholds.append(threshold)
+        result.objects_used = len(reduced.objects)
+        result.kept = frozenset(o.name for o in reduced.objects)
+        result.expanded += found.expanded
+        result.generated += found.generated
+        result.evaluated += found.evaluated
+        result.search_time += found.search_time
+        result.ground_time += found.ground_time
+        result.peak_frontier = max(result.peak_frontier, found.peak_frontier)
+
+
+# --- the planners ----------------------------------------------------------------------------
+
+def threshold_sets(scores: dict[str, float], gamma: float, candidates: Iterable[str],
+                   closure: Closure = set, always: Iterable[str] = ()
+                   ) -> Iterator[tuple[float, set[str]]]:
+    """``(threshold, objects kept)`` for the thresholds ``gamma, gamma**2, ...``, skipping
+    those that add no object, until every candidate is kept (threshold 0 once the remaining
+    objects all score 0). ``always`` joins every set; ``closure`` completes it."""
+    if not 0 < gamma < 1:
+        raise ValueError(f"gamma must lie strictly between 0 and 1, not {gamma}")
+    candidates, always = list(candidates), set(always)
+    k = 1
+    while True:
+        threshold = gamma ** k
+        keep = closure(always | {o for o in candidates if scores.get(o, 0.0) >= threshold})
+        yield threshold, keep
+        rest = [scores.get(o, 0.0) for o in candidates if o not in keep]
+        if not rest:
+            return
+        best = max(rest)
+        if best <= 0:
+            yield 0.0, closure(always | set(candidates))
+            return
+        k = max(k + 1, math.ceil(math.log(best) / math.log(gamma)))
+        while gamma ** k > best:
+            k += 1
+
+
+def incremental(domain: Domain, problem: Problem, scores: dict[str, float], gamma: float = 0.9,
+                timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
+                heuristic: str = DEFAULT_HEURISTIC,
+                node_limit: int | None = None) -> GuidedResult:
+    """PLOI: thresholds ``gamma ** k`` for k = 1, 2, ... until a plan valid on the full
+    problem is found (or ``timeout`` seconds, over all attempts, run out)."""
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    closure = support_closure(domain, problem)
+    for threshold, keep in threshold_sets(scores, gamma, [o.name for o in problem.objects],
+                                          closure):
+        if attempts.plan(keep, threshold) or attempts.out_of_time():
+            break
+    return attempts.result
+
+
+def one_shot(domain: Domain, problem: Problem, scores: dict[str, float], threshold: float = 0.5,
+             timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
+             heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None) -> GuidedResult:
+    """One attempt with the objects scoring at least ``threshold``; ``reason`` is "failed"
+    if that reduced problem has no plan valid on the full one."""
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    keep = support_closure(domain, problem)(
+        {o.name for o in problem.objects if scores.get(o.name, 0.0) >= threshold})
+    attempts.plan(keep, threshold)
+    return attempts.result
+
+
+def top_k(domain: Domain, problem: Problem, scores: dict[str, float], k: int = 50,
+          timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
+          heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None) -> GuidedResult:
+    """One attempt with the goal's objects and the ``k`` best-scoring others (ties go to
+    the object listed first); the threshold recorded is the k-th best score."""
+    if k < 0:
+        raise ValueError(f"k must be at least 0, not {k}")
+    goal = goal_objects(problem.goal)
+    others = [o.name for o in problem.objects if o.name not in goal]
+    ranked = sorted(others, key=lambda name: -scores.get(name, 0.0))[:k]
+    threshold = scores.get(ranked[-1], 0.0) if ranked else 1.0
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    attempts.plan(support_closure(domain, problem)(set(ranked) | goal), threshold)
+    return attempts.result
+
+
+def room_members(domain: Domain, problem: Problem,
+                 scene: SceneGraph | None = None) -> dict[str, list[str]]:
+    """Each room with the problem's objects in it (the room itself too, if it is one), in
+    problem order.
+
+    The rooms are ``scene``'s (whose node names are the problem's object names, as in the
+    scene graph a problem was written from) or else the problem's objects of type ``room``
+    (the house domain); an SGPlan problem alone has none.
+    """
+    names = [o.name for o in problem.objects]
+    if scene is not None:
+        inside = {room: {room, *scene.descendants(room)} for room in scene.nodes("room")}
+        return {room: [n for n in names if n in inside[room]] for room in inside}
+    parents = prune._parents(problem, prune.hierarchy_of(domain))
+    supertypes = domain.supertypes()
+    rooms = [o.name for o in problem.objects
+             if any("room" in supertypes.get(t, (t,)) for t in o.types)]
+    above = {n: prune._reach({n}, parents) for n in names}
+    return {room: [n for n in names if room in above[n]] for room in rooms}
+
+
+def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
+                 gamma: float = 0.9, timeout: float | None = None,
+                 strategy: str = DEFAULT_SEARCH, heuristic: str = DEFAULT_HEURISTIC,
+                 node_limit: int | None = None,
+                 scene: SceneGraph | None = None) -> GuidedResult:
+    """Rooms first: rooms are ranked by their best object's score and taken in that order;
+    the incremental planner runs over the objects of each new room, with the rooms before
+    it kept whole (objects in no room, such as the robot, always take part). The rooms are
+    those of :func:`room_members`; a problem without any is one room, and this is then
+    :func:`incremental`. Needs a scene-graph problem."""
+    if not is_scene_problem(domain):
+        raise ValueError(f"domain '{domain.name}' writes no scene graph: hierarchical "
+                         "guidance needs rooms (use incremental)")
+    members = (room_members(domain, problem, scene)
+               or {problem.name: [o.name for o in problem.objects]})
+    ranked = sorted(members, key=lambda room: -max((scores.get(o, 0.0) for o in members[room]),
+                                                   default=0.0))
+    in_rooms = {o for names in members.values() for o in names}
+    base = {o.name for o in problem.objects if o.name not in in_rooms}
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    closure = support_closure(domain, problem)
+    for room in ranked:
+        for threshold, keep in threshold_sets(scores, gamma, members[room], closure, base):
+            if attempts.plan(keep, threshold) or attempts.out_of_time():
+                return attempts.result
+        base |= set(members[room])
+    return attempts.result
+
+
+# --- from the command line -------------------------------------------------------------------
+
+def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None = None,
+                mode: str = "incremental", gamma: float = 0.9, k: int = 50, seed: int = 0,
+                timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
+                heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
+                scene: SceneGraph | None = None) -> GuidedResult:
+    """Score with ``guidance`` (:func:`~.guidance.make_scorer`) and plan in ``mode``.
+
+    ``gamma`` is the incremental and hierarchical planners' decay and the one-shot planner's
+    threshold; ``k`` is top-k's count. ``timeout`` covers scoring and planning together.
+    """
+    if mode not in MODES:
+        raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(MODES)}")
+    start = time.perf_counter()
+    scorer = make_scorer(guidance, model_path, seed)
+    scored = time.perf_counter()
+    scores = scorer(domain, problem)
+    inference_time = time.perf_counter() - scored
+    remaining = None if timeout is None else max(0.0, timeout - (time.perf_counter() - start))
+    options = {"timeout": remaining, "strategy": strategy, "heuristic": heuristic,
+               "node_limit": node_limit}
+    if mode == "incremental":
+        result = incremental(domain, problem, scores, gamma, **options)
+    elif mode == "one-shot":
+        result = one_shot(domain, problem, scores, gamma, **options)
+    elif mode == "top-k":
+        result = top_k(domain, problem, scores, k, **options)
+    else:
+        result = hierarchical(domain, problem, scores, gamma, scene=scene, **options)
+    result.inference_time = inference_time
+    result.total_time = time.perf_counter() - start
+    return result

@@ -1,0 +1,314 @@
+"""Rule-based pruning of scene graph problems, in the spirit of Taskography's SCRUB.
+
+A house problem lists every item of the house, but a task that moves two of them needs only
+those two, the receptacles and places involved, and the doors between here and there. Agia
+et al. (Taskography, 2022) call such a planner-agnostic, rule-based cut SCRUB: read the
+scene graph, keep the goal's objects and what the hierarchy says they need, drop the rest.
+The smaller problem grounds to far fewer operators (thesis 2.4.2: the cost of planning in
+large scene graphs is in the irrelevant objects), and any planner can solve it. It is the
+hand-written counterpart of PLOI's learned object scores (thesis 2.4.2a, Silver et al.),
+built on the same :meth:`~sgkit.pddl.model.Problem.restrict`.
+
+The rules, applied to a problem's init facts (the scene graph written as PDDL):
+
+1. *Seeds*: the objects the goal names; every object of a type the goal quantifies over
+   (SGPlan's "some apple in some fridge"), except places, which rule 3 brings in; the
+   agent; and *tools*: objects that an action the goal needs singles out by a class
+   constant (heating needs a receptacle of type MicrowaveType), found by a backward
+   relevance analysis from the goal over the actions' literals.
+2. *Ancestors*: the support chain of everything kept (item -> receptacle -> place -> room),
+   read from the domain's support facts. Objects in no support fact are not part of the
+   scene graph: a class (``appletype``) is kept with the objects of that class, a slot of
+   the bag or an item the robot carries, tied to no scene object, is always kept.
+3. *Doors*: the door places (and rooms) on the shortest door path from the agent's room to
+   every kept room, so the agent can still get there.
+
+What a domain's facts mean as a scene graph is a :class:`Hierarchy`; sgkit knows those of
+its house domain and of the SGPlan domain. Pruning is sound for these domains as long as
+the dropped objects are truly irrelevant, but not proven so: callers validate the plan of
+a pruned problem on the full problem (:func:`sgkit.validate.validate_plan`), as PLOI does.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import PDDLError
+from ..pddl import load_domain, load_problem, write_problem
+from ..pddl.model import (And, AndEffect, Atom, Domain, Effect, Exists, Forall, ForallEffect,
+                          Formula, Imply, Literal, Not, Or, Problem, When,
+                          goal_objects, is_variable)
+
+
+@dataclass(frozen=True)
+class Hierarchy:
+    """How a domain writes a scene graph as init facts.
+
+    ``support``: (predicate, child position, parent position) for each fact that is a tree
+    edge (``(in apple_1 fridge_1)``: the fridge supports the apple). ``door``: a binary
+    predicate joining a place of one room to a place of another. ``anchors``: (predicate,
+    kept position, needed position): keeping the first argument requires the second (in
+    SGPlan the robot can only walk to a location through a receptacle standing there).
+    """
+
+    support: tuple[tuple[str, int, int], ...]
+    place_type: str
+    agent_type: str = "agent"
+    door: str | None = None
+    anchors: tuple[tuple[str, int, int], ...] = ()
+
+
+HIERARCHIES = {
+    "house": Hierarchy(
+        support=(("in", 0, 1), ("receptacle-at", 0, 1), ("place-in", 0, 1),
+                 ("agent-at", 0, 1), ("agent-in", 0, 1)),
+        place_type="place", door="door"),
+    "sgplan": Hierarchy(
+        support=(("inreceptacle", 0, 1), ("inobject", 0, 1), ("objectatlocation", 0, 1),
+                 ("receptacleatlocation", 0, 1), ("atlocation", 0, 1)),
+        place_type="location", anchors=(("receptacleatlocation", 1, 0),)),
+}
+
+
+def hierarchy_of(domain: Domain) -> Hierarchy:
+    """The scene graph reading of ``domain``, or a PDDLError for a domain sgkit cannot prune."""
+    try:
+        return HIERARCHIES[domain.name]
+    except KeyError:
+        raise PDDLError(f"pruning knows the scene graphs of the {' and '.join(HIERARCHIES)} "
+                        f"domains, not of domain '{domain.name}'") from None
+
+
+def prune(problem: Problem, domain: Domain) -> Problem:
+    """The problem restricted to :func:`relevant_objects` (see the module docstring)."""
+    return problem.restrict(relevant_objects(problem, domain), domain)
+
+
+def relevant_objects(problem: Problem, domain: Domain) -> set[str]:
+    """The objects the three rules keep."""
+    h = hierarchy_of(domain)
+    parents = _parents(problem, h)
+    needs = _needs(problem, h, parents)
+    in_scene = set(parents) | {p for ps in parents.values() for p in ps}
+    kinds = _kinds(problem, domain)
+    agents = {name for name, types in kinds.items() if h.agent_type in types}
+    quantified = _quantified_types(problem.goal) - {h.place_type}
+    seeds = (agents | goal_objects(problem.goal) | tools(problem, domain)
+             | {name for name, types in kinds.items() if types & quantified})
+    keep = _reach(seeds, needs)
+    keep = _reach(keep | _door_paths(keep, agents, parents, problem, h), needs)
+    return keep | _attributes(keep, in_scene, problem)
+
+
+# --- rule 1: seeds ---------------------------------------------------------------------------
+
+def _kinds(problem: Problem, domain: Domain) -> dict[str, set[str]]:
+    """Object -> its declared types and their supertypes."""
+    supertypes = domain.supertypes()
+    return {o.name: {s for t in o.types for s in supertypes.get(t, (t,))}
+            for o in problem.objects + domain.constants}
+
+
+def _quantified_types(formula: Formula) -> set[str]:
+    """The types of the variables the goal's quantifiers introduce."""
+    if isinstance(formula, (Exists, Forall)):
+        return {t for v in formula.variables for t in v.types} | _quantified_types(formula.body)
+    if isinstance(formula, (And, Or)):
+        return set().union(*(_quantified_types(p) for p in formula.parts)) if formula.parts else set()
+    if isinstance(formula, Not):
+        return _quantified_types(formula.formula)
+    if isinstance(formula, Imply):
+        return _quantified_types(formula.condition) | _quantified_types(formula.consequence)
+    return set()
+
+
+def tools(problem: Problem, domain: Domain) -> set[str]:
+    """Objects that the goal's relevant actions require by a class constant.
+
+    Backward relevance: a literal is relevant if the goal has it or a relevant action
+    needs it; an action is relevant if an effect of it makes a relevant literal true
+    (adds a positive one, deletes a negative one). A relevant action's precondition such as
+    ``(receptacletype ?r microwavetype)``, on a static predicate and naming a constant,
+    picks out the objects that make it true in the initial state: the microwaves.
+    """
+    changed = {atom.predicate for action in domain.actions
+               for atom, _, _ in _effect_literals(action.effect)}
+    relevant = {(a.predicate, positive) for a, positive in _literals(problem.goal)}
+    needed: list[Atom] = []
+    chosen: set[str] = set()
+    grew = True
+    while grew:
+        grew = False
+        for action in domain.actions:
+            if action.name in chosen or not any(
+                    (atom.predicate, adds) in relevant
+                    for atom, adds, _ in _effect_literals(action.effect)):
+                continue
+            chosen.add(action.name)
+            grew = True
+            conditions = [action.precondition] + [c for _, _, c in _effect_literals(action.effect)
+                                                  if c is not None]
+            for condition in conditions:
+                for atom, positive in _literals(condition):
+                    relevant.add((atom.predicate, positive))
+                    if positive and atom.predicate not in changed:
+                        needed.append(atom)
+    found: set[str] = set()
+    for pattern in needed:
+        fixed = {i: arg for i, arg in enumerate(pattern.args) if not is_variable(arg)}
+        if not fixed or len(fixed) == len(pattern.args):
+            continue
+        for atom in problem.init:
+            if atom.predicate == pattern.predicate and all(
+                    atom.args[i] == arg for i, arg in fixed.items()):
+                found |= {atom.args[i] for i in range(len(atom.args)) if i not in fixed}
+    return found
+
+
+def _literals(formula: Formula, positive: bool = True) -> Iterator[tuple[Atom, bool]]:
+    """Every atom of a formula with the polarity it must have for the formula to hold."""
+    if isinstance(formula, Atom):
+        if formula.predicate != "=":
+            yield formula, positive
+    elif isinstance(formula, Not):
+        yield from _literals(formula.formula, not positive)
+    elif isinstance(formula, (And, Or)):
+        for part in formula.parts:
+            yield from _literals(part, positive)
+    elif isinstance(formula, Imply):
+        yield from _literals(formula.condition, not positive)
+        yield from _literals(formula.consequence, positive)
+    else:
+        yield from _literals(formula.body, positive)
+
+
+def _effect_literals(effect: Effect, condition: Formula | None = None
+                     ) -> Iterator[tuple[Atom, bool, Formula | None]]:
+    """Every (atom, added?, condition of the ``when`` it is under) of an effect."""
+    if isinstance(effect, Literal):
+        yield effect.atom, not effect.negated, condition
+    elif isinstance(effect, When):
+        yield from _effect_literals(effect.effect, effect.condition)
+    elif isinstance(effect, ForallEffect):
+        yield from _effect_literals(effect.effect, condition)
+    elif isinstance(effect, AndEffect):
+        for part in effect.parts:
+            yield from _effect_literals(part, condition)
+
+
+# --- rule 2: ancestors -----------------------------------------------------------------------
+
+def _parents(problem: Problem, h: Hierarchy) -> dict[str, list[str]]:
+    """Child -> its parents in the support facts of the initial state."""
+    return _edges(problem, h.support)
+
+
+def _needs(problem: Problem, h: Hierarchy, parents: dict[str, list[str]]
+           ) -> dict[str, list[str]]:
+    """Object -> what keeping it requires: its parents, and what is anchored to it."""
+    needs = {node: list(ps) for node, ps in parents.items()}
+    for node, anchored in _edges(problem, h.anchors).items():
+        needs.setdefault(node, []).extend(anchored)
+    return needs
+
+
+def _edges(problem: Problem, patterns: tuple[tuple[str, int, int], ...]
+           ) -> dict[str, list[str]]:
+    """For (predicate, i, j) patterns: argument i -> the arguments j of its init facts."""
+    where = {name: (i, j) for name, i, j in patterns}
+    edges: dict[str, list[str]] = {}
+    for atom in problem.init:
+        if atom.predicate in where:
+            i, j = where[atom.predicate]
+            edges.setdefault(atom.args[i], []).append(atom.args[j])
+    return edges
+
+
+def _reach(nodes: set[str], edges: dict[str, list[str]]) -> set[str]:
+    """``nodes`` and everything their edges lead to, transitively."""
+    found, frontier = set(nodes), list(nodes)
+    while frontier:
+        for other in edges.get(frontier.pop(), []):
+            if other not in found:
+                found.add(other)
+                frontier.append(other)
+    return found
+
+
+def _attributes(keep: set[str], in_scene: set[str], problem: Problem) -> set[str]:
+    """The objects outside the scene graph that belong with what is kept.
+
+    An object in no support fact is an attribute (a class such as ``appletype``) or a
+    resource (a slot of the bag): kept when a fact ties it to a kept scene object, or when
+    no fact ties it to any scene object at all.
+    """
+    ties: dict[str, set[str]] = {o.name: set() for o in problem.objects
+                                 if o.name not in in_scene}
+    for atom in problem.init:
+        scene_args = [a for a in atom.args if a in in_scene]
+        for arg in atom.args:
+            if arg in ties:
+                ties[arg].update(scene_args)
+    return {name for name, tied in ties.items() if not tied or tied & keep}
+
+
+# --- rule 3: doors -----------------------------------------------------------------------------
+
+def _door_paths(keep: set[str], agents: set[str], parents: dict[str, list[str]],
+                problem: Problem, h: Hierarchy) -> set[str]:
+    """The door places and rooms between the agents' rooms and every kept room.
+
+    Rooms are the parents of door places; two rooms are adjacent when a door fact joins
+    their places. A breadth-first search from the agents' rooms finds each kept room's
+    shortest door path; everything on it is kept.
+    """
+    if h.door is None:
+        return set()
+    room = {p: parents[p][0] for a in problem.init if a.predicate == h.door
+            for p in a.args if parents.get(p)}
+    doors: dict[str, list[tuple[str, str, str]]] = {}
+    for atom in problem.init:
+        if atom.predicate == h.door and all(p in room for p in atom.args):
+            p, q = atom.args
+            doors.setdefault(room[p], []).append((p, q, room[q]))
+    rooms = set(room.values())
+    start = sorted(rooms & _reach(agents, parents))
+    came_from: dict[str, tuple[str, str, str] | None] = {r: None for r in start}
+    queue = deque(start)
+    while queue:
+        here = queue.popleft()
+        for p, q, there in doors.get(here, []):
+            if there not in came_from:
+                came_from[there] = (here, p, q)
+                queue.append(there)
+    found: set[str] = set()
+    for target in keep & rooms:
+        step = came_from.get(target)
+        while step is not None:
+            here, p, q = step
+            found |= {here, p, q}
+            step = came_from[here]
+    return found
+
+
+# --- command -------------------------------------------------------------------------------
+
+def prune_command(domain_file: Path, problem_file: Path, out: Path) -> int:
+    """``sgkit prune``: write the pruned problem to ``out``; prints kept/total objects."""
+    domain = load_domain(domain_file)
+    problem = load_problem(problem_file, domain)
+    try:
+        pruned = prune(problem, domain)
+    except PDDLError as error:
+        raise PDDLError(error.message, str(domain_file)) from None
+    try:
+        Path(out).write_text(write_problem(pruned))
+    except OSError as error:
+        raise PDDLError(f"cannot write the pruned problem: {error.strerror}", str(out)) from None
+    kept, total = len(pruned.objects), len(problem.objects)
+    print(f"kept {kept} of {total} objects ({100 * kept / max(total, 1):.0f}%), "
+          f"{len(pruned.init)} of {len(problem.init)} init facts: wrote {out}")
+    return 0
