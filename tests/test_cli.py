@@ -218,3 +218,31 @@ def test_check_of_the_alfworld_domain_parses(capsys, alfred_file):
     code, out, _ = run(capsys, "check", str(alfred_file), "--json")
     summary = json.loads(out)
     assert code == 0 and "gotolocation" in summary["actions"]
+
+
+# --- the later packages' commands --------------------------------------------------------
+
+def test_guided_plan_reports_the_objects_it_used(capsys, tmp_path):
+    problem = tmp_path / "forty.pddl"
+    problem.write_text(write_problem(generate(40, 6, seed=3)))
+    code, out, _ = run(capsys, "plan", DOMAIN, str(problem), "--guidance", "knn", "--json")
+    result = json.loads(out)
+    assert code == 0 and result["solved"] and PLAN_KEYS <= set(result)
+    assert result["objects_total"] == 40
+    assert 0 < result["objects_used"] <= 40 and result["iterations"] >= 1
+    plan = tmp_path / "plan.txt"
+    plan.write_text("\n".join(result["plan"]))
+    assert run(capsys, "validate", DOMAIN, str(problem), str(plan))[0] == 0
+
+
+def test_guided_plan_with_a_corrupt_checkpoint_is_exit_2(capsys, tmp_path):
+    checkpoint = tmp_path / "model.pt"
+    checkpoint.write_bytes(b"not a checkpoint")
+    code, _, err = run(capsys, "plan", DOMAIN, DEMO, "--guidance", "gnn",
+                       "--model", str(checkpoint))
+    assert code == 2 and str(checkpoint) in one_line_error(err)
+
+
+def test_train_parses_its_own_options(capsys):
+    code, _, err = run(capsys, "train", "--model", "gnn")      # --domain etc. missing
+    assert code == 2 and "--domain" in err
