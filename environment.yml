@@ -26,3 +26,4 @@ dependencies:
       - unified-planning
       - pyperplan
       - up-fast-downward
+      - dask[distributed]

@@ -10,11 +10,11 @@ import networkx as nx
 import pytest
 
 from sgkit import PDDLError
-from sgkit.domains.house import (HOUSES, ITEM_RANGE, SPLITS, TASK_TYPES, TASKS, build_house,
-                                 check_task, choose_rooms, domain_text, generate_tasks,
-                                 house_domain,
-                                 house_generate_command, house_problem, make_house, read_index,
-                                 task_house, task_problem, write_tasks)
+from sgkit.domains.house import (HOUSES, ITEM_RANGE, ROLES, SPLITS, TASK_TYPES, TASKS,
+                                 build_house, check_task, choose_rooms, domain_text,
+                                 generate_tasks, house_domain, house_generate_command,
+                                 house_problem, make_house, read_index, task_house,
+                                 task_problem, write_tasks)
 from sgkit.domains.house.houses import door_places, room_of
 from sgkit.pddl import And, Atom, parse_problem, write_problem
 from sgkit.planner import solve
@@ -79,16 +79,19 @@ def test_the_rooms_are_connected_by_doors_with_a_door_place_on_each_side(house):
         assert room_of(house, other) in house.adjacent_rooms(room_of(house, place))
 
 
-def test_rooms_are_laid_out_side_by_side_on_their_door_sides(house):
-    hall = next(r for r in house.nodes("room") if house[r]["role"] == "livingroom")
-    kitchen = next(r for r in house.nodes("room") if house[r]["role"] == "kitchen")
-    assert house[kitchen]["position"][0] > house[hall]["position"][0]     # east of the hall
-    for room in house.nodes("room"):
-        x0, z0 = min(x for x, _ in house[room]["floor"]), min(z for _, z in house[room]["floor"])
-        x1, z1 = max(x for x, _ in house[room]["floor"]), max(z for _, z in house[room]["floor"])
-        for place in house.children(room):
+def test_each_room_is_shifted_to_its_side_of_the_room_its_door_opens_onto(house):
+    by_role = {house[r]["role"]: r for r in house.nodes("room")}
+    for role, room in by_role.items():
+        _, parent, side = ROLES[role]
+        if parent is None:
+            continue
+        (x, _, z), (px, _, pz) = house[room]["position"], house[by_role[parent]]["position"]
+        assert (x - px) * side[0] + (z - pz) * side[1] > 0
+    for room in by_role.values():
+        xs, zs = [x for x, _ in house[room]["floor"]], [z for _, z in house[room]["floor"]]
+        for place in house.children(room):             # the places moved with their room
             x, _, z = house[place]["position"]
-            assert x0 - 0.01 <= x <= x1 + 0.01 and z0 - 0.01 <= z <= z1 + 0.01
+            assert min(xs) - 0.01 <= x <= max(xs) + 0.01 and min(zs) - 0.01 <= z <= max(zs) + 0.01
 
 
 @pytest.mark.parametrize("split", SPLITS)

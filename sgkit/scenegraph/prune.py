@@ -4,8 +4,9 @@ A house problem lists every item of the house, but a task that moves two of them
 those two, the receptacles and places involved, and the doors between here and there. Agia
 et al. (Taskography, 2022) call such a planner-agnostic, rule-based cut SCRUB: read the
 scene graph, keep the goal's objects and what the hierarchy says they need, drop the rest.
-The smaller problem grounds to far fewer operators (thesis 2.4.2: the cost of planning in
-large scene graphs is in the irrelevant objects), and any planner can solve it. It is the
+The smaller problem grounds to far fewer operators (thesis 1 and 2.1.3: classical planners
+founder on the many objects of a scene graph that a task does not need), and any planner
+can solve it. It is the
 hand-written counterpart of PLOI's learned object scores (thesis 2.4.2a, Silver et al.),
 built on the same :meth:`~sgkit.pddl.model.Problem.restrict`.
 

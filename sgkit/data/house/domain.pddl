@@ -55,7 +55,7 @@
   (:action cross-door
     :parameters (?a - agent ?from - place ?to - place ?r1 - room ?r2 - room)
     :precondition (and (agent-at ?a ?from) (door ?from ?to) (agent-in ?a ?r1)
-                       (place-in ?to ?r2))
+                       (place-in ?from ?r1) (place-in ?to ?r2))
     :effect (and (not (agent-at ?a ?from)) (agent-at ?a ?to)
                  (not (agent-in ?a ?r1)) (agent-in ?a ?r2)))
 

@@ -1,6 +1,6 @@
 """Houses: real AI2-THOR rooms joined by doors into one building (the thesis's future work).
 
-The thesis ends by asking for scene graphs at the scale of buildings (conclusion, and 2.2:
+The thesis ends by asking for scene graphs at the scale of buildings (4.1, 5; and 2.2:
 Armeni et al.'s building -> room -> object layers, Rosinol et al.'s places), since one
 AI2-THOR room gives "rather flat" graphs. Taskography (Agia et al. 2022) plans in Gibson
 buildings of about 260-330 objects. sgkit has no Gibson scenes, but it has 120 real rooms;

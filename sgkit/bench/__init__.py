@@ -1,0 +1,39 @@
+"""The SGPlan benchmark harness: thesis 4.1's experiment, rerunnable on a laptop or a cluster.
+
+Thesis section 4.1 (Tables 5, 6, 12, 13; Figures 17, 18, 21, 22) benchmarks classical
+planners on SGPlan's 7080 tasks with a 10 s limit: task completion, plan time and length,
+by task type and by split. This package reruns that experiment for sgkit's planners and
+Fast Downward side by side, one module per part of the job:
+
+* ``planners``: the registry, one name per planner configuration, and how to run each;
+* ``tasks``: the tasks of a task folder, filters and a stratified sample;
+* ``harm``: the do-no-harm constraints plans are judged by on SGPlan;
+* ``runner``: one planner on one task in an isolated, time- and memory-limited process,
+  its plan validated; many runs over a process pool, into
+* ``store``: the append-only results file that resumes after any interruption;
+* ``cluster``: the same runs through Dask distributed;
+* ``reports`` and ``plots``: the thesis's tables (pandas) and figures (matplotlib), with
+  the thesis's numbers (``thesis_numbers``) beside ours; ``page`` writes them as one
+  Markdown report;
+* ``cli``: ``sgkit bench run`` and ``sgkit bench report``.
+
+In a notebook::
+
+    from sgkit.bench import PLANNERS, Store, load_tasks, stratified_sample
+    from sgkit.bench import local_results, plan_runs, reports, run_benchmark
+    tasks = stratified_sample(load_tasks(), 5, seed=0)
+    runs, _ = plan_runs(tasks, [PLANNERS["classic"], PLANNERS["fd-lama-first"]])
+    store = Store("runs.jsonl")
+    run_benchmark(runs, store, lambda todo: local_results(todo, jobs=2))
+    reports.completion(reports.results_frame(store.results()))
+"""
+
+from . import reports
+from .planners import PLANNERS, Planner, planners
+from .runner import Run, local_results, plan_runs, run_benchmark, run_one
+from .store import Store
+from .tasks import BenchTask, load_tasks, select, stratified_sample
+
+__all__ = ["BenchTask", "PLANNERS", "Planner", "Run", "Store", "load_tasks", "local_results",
+           "plan_runs", "planners", "reports", "run_benchmark", "run_one", "select",
+           "stratified_sample"]

@@ -1,0 +1,182 @@
+"""The benchmark report: one Markdown page with every table, the figures and how they were made.
+
+A number without its conditions cannot be compared, so the page starts with what the store
+recorded about each ``sgkit bench run`` (command, machine, load average, duration) and the
+command line of every planner, then gives issue 4's targets, then the thesis's tables with
+the thesis's own numbers beneath ours, labelled as such.
+"""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from datetime import datetime
+from pathlib import Path
+
+import pandas as pd
+
+from . import plots, reports
+from .planners import PLANNERS, fast_downward_driver
+from .store import Record, Store
+
+TABLE_6_DEFAULT = ("fd-dijkstra", "dijkstra", "classic")   # the thesis ablates FD-Dijkstra
+
+
+def planner_line(name: str) -> str:
+    planner = PLANNERS.get(name)
+    if planner is None:
+        return f"- `{name}`"
+    command = shlex.join(planner.command(Path("DOMAIN"), Path("PROBLEM")))
+    command = command.replace(sys.executable, "python")
+    driver = fast_downward_driver()
+    if driver is not None:
+        command = command.replace(str(driver), "fast-downward.py")
+    return f"- `{name}`: {planner.description}: `{command}`"
+
+
+def session_lines(sessions: list[Record]) -> list[str]:
+    """One line per ``bench run``, with its duration if it ended normally."""
+    lines = []
+    for start, end in zip(sessions, sessions[1:] + [{}]):
+        if start.get("kind") != "session":
+            continue
+        ended = (f", finished in {end['elapsed']:.0f} s ({end['ran']} runs; load average "
+                 f"at the end {end['load_average']})" if end.get("kind") == "session-end"
+                 else ", interrupted")
+        lines.append(f"- {start['started']}: `{start['command']}`: {start['todo']} of "
+                     f"{start['runs']} runs to do, jobs {start.get('jobs', 1)}, dispatch "
+                     f"{start.get('dispatch', 'local')}; {start['machine']}; load average "
+                     f"at the start {start['load_average']}{ended}")
+    return lines
+
+
+def versions(df: pd.DataFrame) -> str:
+    pairs = df.drop_duplicates("planner")[["planner", "planner_version"]]
+    shown = {"sgkit": df["sgkit_version"].iloc[0]}
+    for planner, version in pairs.itertuples(index=False):
+        family = ("Fast Downward (up-fast-downward)" if planner.startswith("fd-") else
+                  "pyperplan" if planner.startswith("pyperplan") else None)
+        if family:
+            shown[family] = version
+    return ", ".join(f"{name} {version}" for name, version in shown.items())
+
+
+def tasks_table(df: pd.DataFrame) -> pd.DataFrame:
+    tasks = df.drop_duplicates("task")
+    table = tasks.pivot_table(index="task_type", columns="split", values="task",
+                              aggfunc="count", observed=True).fillna(0).astype(int)
+    table.index, table.columns = list(table.index), list(table.columns)
+    table["all"] = table.sum(axis=1)
+    return table
+
+
+def render(records: list[Record], sessions: list[Record], figures: dict[str, str],
+           title: str, ablate: str | None = None) -> str:
+    """The report page; ``figures`` maps figure names to paths relative to the page."""
+    df = reports.results_frame(records)
+    planners = list(dict.fromkeys(df["planner"]))
+    ablate = ablate or next((p for p in TABLE_6_DEFAULT if p in planners), planners[0])
+    md = reports.markdown
+    published = reports.thesis_completion
+    sections = [
+        f"# {title}",
+        "",
+        f"Written by `sgkit bench report` on {datetime.now():%Y-%m-%d %H:%M} from "
+        f"{len(df)} results ({df['task'].nunique()} tasks x {len(planners)} planners).",
+        "",
+        "## How these numbers were made",
+        "",
+        *session_lines(sessions),
+        f"- Limits per run: {df['timeout'].max():g} s wall-clock, "
+        f"{df['memory_mb'].max()} MB address space; every plan replayed by `sgkit.validate`.",
+        f"- Versions: {versions(df)}",
+        "- Planners (each run as a whole process, in a fresh folder):",
+        *[f"  {planner_line(p)}" for p in planners],
+        "",
+        "Tasks by task type and split:",
+        "",
+        md(tasks_table(df)),
+        "",
+        "Times are *end to end*: wall-clock around the planner's process (interpreter "
+        "start-up, parsing, grounding or translation, search), means over solved tasks. "
+        "The machine was shared with other work while this ran (see the load averages), so "
+        "times are noisy; completion is not.",
+        "",
+        "## Issue 4 targets",
+        "",
+        *reports.target(df),
+        "",
+        "## Task completion by task type (thesis Table 5)",
+        "",
+        md(reports.with_thesis(reports.completion(df, "task_type"), published("task_type"))),
+        "",
+        "## Task completion by split (thesis Table 12)",
+        "",
+        md(reports.with_thesis(reports.completion(df, "split"), published("split"))),
+        "",
+        "## Plan time (s) and length by task type (thesis Table 13)",
+        "",
+        md(reports.with_thesis(reports.time_length(df, "task_type"),
+                               reports.thesis_time_length())),
+        "",
+        "## Plan time (s) and length by split (thesis Figure 17, right)",
+        "",
+        md(reports.time_length(df, "split")),
+        "",
+        f"## {ablate} per task type in each split (thesis Table 6)",
+        "",
+        md(reports.ablation(df, ablate)),
+        "",
+        "## How the runs ended",
+        "",
+        "*unsolvable*: the planner proved there is no plan; *failed*: an incomplete search "
+        "gave up; *invalid*: a plan the validator rejected (counted as not solved).",
+        "",
+        md(reports.outcomes(df)),
+        "",
+        "## Reported unsolvable (thesis Figure 18)",
+        "",
+        md(reports.count(df, "unsolvable", "task_type")),
+        "",
+        md(reports.count(df, "unsolvable", "split")),
+        "",
+        "Ill-posed tasks (goal true at the start, or naming a class the scene lacks) / "
+        "tasks, by task type and split:",
+        "",
+        md(reports.ill_posed(df)),
+        "",
+        "## Timeout rates (thesis Figure 22)",
+        "",
+        md(reports.rate(df, "timeout", "task_type")),
+        "",
+        md(reports.rate(df, "timeout", "split")),
+        "",
+        "## Partial completion and do no harm (thesis 4.1, future work)",
+        "",
+        "Partial completion: the share of the goal's conjuncts true where the plan ends "
+        "(SGPlan goals are one existential, so this is 0 or 1 per task). Harm: a valid plan "
+        "that leaves open a receptacle it opened, or on a light it switched on that the goal "
+        "does not need (`sgkit.bench.harm`); the last column counts such a plan as failed.",
+        "",
+        md(reports.future_metrics(df)),
+        "",
+        "## Figures",
+        "",
+        *[f"![{name}]({path})\n" for name, path in figures.items()],
+    ]
+    return "\n".join(sections)
+
+
+def write_report(store_path: str | Path, out: str | Path | None = None,
+                 ablate: str | None = None) -> Path:
+    """Write ``OUT/<store name>.md`` and its figures under ``OUT/figures/``."""
+    store = Store(store_path)
+    out = Path(out) if out is not None else store.path.parent
+    stem = store.path.stem
+    df = reports.results_frame(store.results())
+    paths = plots.save(df, out / "figures", stem)
+    figures = {name: path.relative_to(out).as_posix() for name, path in paths.items()}
+    page = out / f"{stem}.md"
+    page.write_text(render(store.results(), store.sessions(), figures,
+                           f"SGPlan benchmark: {stem}", ablate))
+    return page

@@ -1,0 +1,48 @@
+"""The thesis's published SGPlan results, to print beside ours (data, copied from the thesis).
+
+Tables 5 and 12 (task completion by task type and by split) and 13 (mean plan time in
+seconds and plan length by task type), thesis section 4.1 and Appendix A, for the four
+planners it ran: FF-X, FD-Classic, FD-Dijkstra's and FD-CEA, with a 10 s limit. A dash in
+the thesis (no task solved, so no mean) is ``None`` here. These are the thesis's numbers,
+on its own machine and task files, not measurements of sgkit's.
+"""
+
+from __future__ import annotations
+
+TASK_TYPES = ("LoiL", "PaP", "SaP", "P2P", "PCoP", "PHeP", "PClP")
+SPLITS = ("train", "validation", "test-seen", "test-unseen")
+
+#: Thesis Table 5: task completion rate by task type, then the mean and (population)
+#: standard deviation over the seven types.
+TABLE_5 = {
+    "FF-X":          (0.02, 0.16, 0.00, 0.16, 0.00, 0.00, 0.05, 0.06, 0.07),
+    "FD-Classic":    (1.00, 1.00, 1.00, 1.00, 1.00, 1.00, 1.00, 1.00, 0.00),
+    "FD-Dijkstra's": (1.00, 0.99, 1.00, 0.86, 0.77, 0.67, 0.89, 0.88, 0.12),
+    "FD-CEA":        (1.00, 1.00, 1.00, 1.00, 1.00, 1.00, 1.00, 1.00, 0.00),
+}
+TABLE_5_COLUMNS = TASK_TYPES + ("μ", "σ")
+
+#: Thesis Table 12: task completion rate by split.
+TABLE_12 = {
+    "FF-X":          (0.07, 0.10, 0.08, 0.00),
+    "FD-Classic":    (1.00, 1.00, 1.00, 1.00),
+    "FD-Dijkstra's": (0.84, 0.98, 0.88, 0.86),
+    "FD-CEA":        (1.00, 1.00, 1.00, 1.00),
+}
+
+#: Thesis Table 13: (mean plan time in s, mean plan length) by task type, over solved tasks.
+TABLE_13 = {
+    "FF-X":          ((9.18, 4.21), (3.14, 4.66), None, (3.62, 9.62), None, None,
+                      (2.78, 6.66)),
+    "FD-Classic":    ((0.39, 4.67), (0.56, 5.18), (0.74, 5.0), (0.51, 9.37), (1.13, 8.09),
+                      (1.27, 8.53), (0.98, 7.59)),
+    "FD-Dijkstra's": ((0.30, 4.23), (0.40, 5.17), (0.65, 5.0), (0.93, 9.19), (2.05, 7.28),
+                      (2.16, 7.42), (1.33, 7.25)),
+    "FD-CEA":        ((0.31, 5.25), (0.39, 5.24), (0.66, 5.0), (0.41, 9.62), (0.87, 8.36),
+                      (0.81, 8.86), (0.71, 7.82)),
+}
+
+#: Our registry's counterpart of each thesis row (FF-X's strategy is enforced
+#: hill-climbing with h_FF: sgkit's ``ehc``).
+COUNTERPART = {"FF-X": "ehc", "FD-Classic": "fd-classic", "FD-Dijkstra's": "fd-dijkstra",
+               "FD-CEA": "fd-cea"}

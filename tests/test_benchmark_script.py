@@ -1,0 +1,104 @@
+"""The planner benchmark script works: benchmarks/planner_speed.py (issue 2, "Performance").
+
+These tests run the script in its tiny ``--quick`` mode and check the tables it writes have
+the promised columns and one row per problem group and planner, and that the plans it
+collects were validated. They do not assert speeds: speed is what the benchmark reports.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPT = ROOT / "benchmarks" / "planner_speed.py"
+PLANNERS = ["sgkit", "sgkit-gbfs", "pyperplan", "fd-ff", "fd-lama-first"]
+COLUMNS = ["group", "planner", "median time", "solved", "ground operators", "prep (median)",
+           "search (median)", "evaluations/s", "mean plan length", "not solved"]
+RATIO_COLUMNS = ["group", "pyperplan / sgkit", "fd-ff / sgkit", "fd-lama-first / sgkit",
+                 "pyperplan / sgkit-gbfs"]
+
+
+def load_script():
+    """The script as a module (registered first: its dataclasses look themselves up)."""
+    spec = importlib.util.spec_from_file_location("planner_speed", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def markdown_tables(page: str) -> list[list[list[str]]]:
+    """Each Markdown table on the page as rows of cells, the header row first."""
+    tables, current = [], []
+    for line in page.splitlines() + [""]:
+        if line.startswith("|"):
+            if not line.startswith("|---"):
+                current.append([cell.strip() for cell in line.strip("|").split("|")])
+        elif current:
+            tables.append(current)
+            current = []
+    return tables
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory, pddlgym_dir) -> Path:
+    """One ``--quick`` run: the planners that finish fast get 10 s, the eager ones 1 s."""
+    out = tmp_path_factory.mktemp("bench")
+    done = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--timeout", "10",
+                           "--eager-timeout", "1", "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def test_the_table_has_a_row_per_group_and_planner(quick_run):
+    main, ratios = markdown_tables((quick_run / "planner_speed.md").read_text())
+    assert main[0] == COLUMNS
+    assert [(row[0], row[1]) for row in main[1:]] == [
+        (group, planner) for group in ("blocks-20", "gripper") for planner in PLANNERS]
+    assert ratios[0][:len(RATIO_COLUMNS)] == RATIO_COLUMNS
+    assert [row[0] for row in ratios[1:]] == ["blocks-20", "gripper"]
+
+
+def test_every_run_is_recorded_and_plans_are_validated(quick_run):
+    with (quick_run / "runs.csv").open() as stream:
+        runs = list(csv.DictReader(stream))
+    assert len(runs) == 2 * len(PLANNERS)
+    by_planner = {(run["group"], run["planner"]): run for run in runs}
+    for group in ("blocks-20", "gripper"):
+        for planner in ("sgkit", "fd-ff", "fd-lama-first"):
+            run = by_planner[(group, planner)]
+            assert run["status"] == "solved", run      # "invalid" if validation failed
+            assert int(run["plan_length"]) > 0
+            assert int(run["ground_operators"]) > 0
+    assert {run["status"] for run in runs} <= {"solved", "timeout"}
+    assert (quick_run / "planner_speed.csv").is_file()
+    assert (quick_run / "blocks" / "domain.pddl").is_file()
+
+
+def test_the_header_names_machine_and_command(quick_run):
+    page = (quick_run / "planner_speed.md").read_text()
+    assert "CPUs" in page and "Python 3." in page
+    assert "benchmarks/planner_speed.py --quick --timeout 10" in page
+
+
+def test_missing_test_data_exits_with_setup_hint(tmp_path, monkeypatch, capsys):
+    script = load_script()
+    monkeypatch.setattr(script, "PDDLGYM", tmp_path / "missing")
+    assert script.main(["--quick", "--out", str(tmp_path / "out")]) == script.EXIT_SETUP
+    assert "run `make venv`" in capsys.readouterr().err
+
+
+def test_ratios_turn_timeouts_into_bounds():
+    ratio = load_script().ratio
+    assert ratio(3.0, 1.5, 60, 60) == "2.0x"
+    assert ratio(math.inf, 2.0, 30, 60) == "> 15.0x"
+    assert ratio(3.0, math.inf, 60, 60) == "< 0.05x"
+    assert ratio(math.inf, math.inf, 60, 60) == "both time out"
