@@ -121,7 +121,7 @@ class ImportanceExplorer:
         domain, problem = self.chosen.domain, self.chosen.problem
         above = {o.name for o in problem.objects
                  if self.scores.get(o.name, 0.0) >= self.threshold.value}
-        reduced = problem.restrict(support_closure(problem, self.chosen.scene)(above), domain)
+        reduced = problem.restrict(support_closure(domain, problem)(above), domain)
         return {o.name for o in reduced.objects}
 
     def _show_kept(self) -> None:
@@ -171,7 +171,7 @@ class ImportanceExplorer:
             return None
         chosen = self.chosen
         result = one_shot(chosen.domain, chosen.problem, self.scores, self.threshold.value,
-                          timeout=self.time_limit.value, scene=chosen.scene)
+                          timeout=self.time_limit.value)
         self.result = result
         seconds = result.ground_time + result.search_time
         if result.solved:
