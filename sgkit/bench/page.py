@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import plots, reports
-from .planners import PLANNERS, fast_downward_driver
+from .planners import PLANNERS, Planner, fast_downward_driver
 from .store import Record, Store
 
 TABLE_6_DEFAULT = ("fd-dijkstra", "dijkstra", "classic")   # the thesis ablates FD-Dijkstra
@@ -32,6 +32,17 @@ def planner_line(name: str) -> str:
     if driver is not None:
         command = command.replace(str(driver), "fast-downward.py")
     return f"- `{name}`: {planner.description}: `{command}`"
+
+
+def absent_lines(present: list[str]) -> list[str]:
+    """Registry planners this store has no results for, and why a STRIPS-only one is absent."""
+    absent = [p for p in PLANNERS.values() if p.name not in present]
+    if not absent:
+        return []
+    why = {p.name: " (reads STRIPS only)"
+           for p in absent if type(p).supports is not Planner.supports}
+    return ["- Not run here: " + ", ".join(f"`{p.name}`{why.get(p.name, '')}"
+                                          for p in absent)]
 
 
 def session_lines(sessions: list[Record]) -> list[str]:
@@ -71,7 +82,7 @@ def tasks_table(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def render(records: list[Record], sessions: list[Record], figures: dict[str, str],
-           title: str, ablate: str | None = None) -> str:
+           title: str, ablate: str | None = None, made_by: str = "sgkit bench report") -> str:
     """The report page; ``figures`` maps figure names to paths relative to the page."""
     df = reports.results_frame(records)
     planners = list(dict.fromkeys(df["planner"]))
@@ -81,7 +92,7 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
     sections = [
         f"# {title}",
         "",
-        f"Written by `sgkit bench report` on {datetime.now():%Y-%m-%d %H:%M} from "
+        f"Written by `{made_by}` on {datetime.now():%Y-%m-%d %H:%M} from "
         f"{len(df)} results ({df['task'].nunique()} tasks x {len(planners)} planners).",
         "",
         "## How these numbers were made",
@@ -92,6 +103,7 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
         f"- Versions: {versions(df)}",
         "- Planners (each run as a whole process, in a fresh folder):",
         *[f"  {planner_line(p)}" for p in planners],
+        *absent_lines(planners),
         "",
         "Tasks by task type and split:",
         "",
@@ -99,8 +111,8 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
         "",
         "Times are *end to end*: wall-clock around the planner's process (interpreter "
         "start-up, parsing, grounding or translation, search), means over solved tasks. "
-        "The machine was shared with other work while this ran (see the load averages), so "
-        "times are noisy; completion is not.",
+        "The limit is wall-clock too, so other work on the machine (see the load averages "
+        "above) slows every planner and can push runs near the limit over it.",
         "",
         "## Issue 4 targets",
         "",
@@ -177,6 +189,8 @@ def write_report(store_path: str | Path, out: str | Path | None = None,
     paths = plots.save(df, out / "figures", stem)
     figures = {name: path.relative_to(out).as_posix() for name, path in paths.items()}
     page = out / f"{stem}.md"
+    made_by = shlex.join(["sgkit", "bench", "report", "--store", str(store_path),
+                          "--out", str(out)])
     page.write_text(render(store.results(), store.sessions(), figures,
-                           f"SGPlan benchmark: {stem}", ablate))
+                           f"SGPlan benchmark: {stem}", ablate, made_by))
     return page

@@ -108,14 +108,12 @@ def count(df: pd.DataFrame, reason: str, by: str = "task_type") -> pd.DataFrame:
 
 
 def ill_posed(df: pd.DataFrame) -> pd.DataFrame:
-    """Ill-posed tasks and all tasks, by task type and split (a task is counted once)."""
-    tasks = df.drop_duplicates("task")
-    table = tasks.pivot_table(index="task_type", columns="split", values="ill",
-                              aggfunc=["sum", "count"], observed=True)
-    ill, total = table["sum"], table["count"]
-    shown = ill.astype(int).astype(str) + " / " + total.astype(int).astype(str)
-    shown.index, shown.columns = list(shown.index), list(shown.columns)
-    return shown.fillna("–")
+    """"ill-posed / all" tasks by task type and split (a task is counted once)."""
+    cells = df.drop_duplicates("task").groupby(["task_type", "split"], observed=True)["ill"]
+    shown = (cells.sum().astype(int).astype(str) + " / " + cells.count().astype(str))
+    table = shown.unstack("split").fillna("–")
+    table.index, table.columns = list(table.index), list(table.columns)
+    return table
 
 
 def outcomes(df: pd.DataFrame) -> pd.DataFrame:
@@ -217,6 +215,6 @@ def markdown(table: pd.DataFrame, digits: int = 2, corner: str = "") -> str:
                for c in table.columns]
     lines = ["| " + " | ".join([corner] + headers) + " |",
              "|" + "---|" * (len(headers) + 1)]
-    for index, row in table.iterrows():
-        lines.append("| " + " | ".join([str(index)] + [cell(v, digits) for v in row]) + " |")
+    for index, *values in table.itertuples(name=None):   # keeps each column's type
+        lines.append("| " + " | ".join([str(index)] + [cell(v, digits) for v in values]) + " |")
     return "\n".join(lines)
