@@ -1,0 +1,103 @@
+"""Running planning methods side by side on a set of problems (thesis 4.2's tables).
+
+Every row of Tables 7-11 is a *method* (the plain planner, random guidance, PLOI, GAT, ...)
+run on the same test problems under the same time limit. A method here is any function
+``(domain, problem, timeout) -> PlanResult``; :func:`run` times each method on each problem
+and :func:`summary` reduces the rows to the thesis's columns: mean time, its standard
+deviation, failure rate and plan length. Time is wall-clock around the whole method, so a
+guided method pays for its inference and for every failed attempt.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+
+import pandas as pd
+from tqdm.auto import tqdm
+
+from ..pddl import Domain, Problem
+from ..planner import solve
+from ..search.result import PlanResult
+from .guidance import Scorer
+from .planners import GuidedResult, incremental, one_shot, top_k
+
+Method = Callable[[Domain, Problem, float | None], PlanResult]
+
+
+def plain() -> Method:
+    """The planner on the full problem: every table's first row."""
+    return lambda domain, problem, timeout: solve(domain, problem, timeout=timeout)
+
+
+def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
+    """Score the objects with ``scorer``, then plan with one of :mod:`.planners`' modes.
+
+    ``options`` go to the planner: ``gamma`` (incremental), ``threshold`` (one-shot), ``k``
+    (top-k). The scorer's time is recorded as ``inference_time``.
+    """
+    planners = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k}
+    if mode not in planners:
+        raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(planners)}")
+
+    def method(domain: Domain, problem: Problem, timeout: float | None) -> PlanResult:
+        start = time.perf_counter()
+        scores = scorer(domain, problem)
+        inference = time.perf_counter() - start
+        left = None if timeout is None else max(0.0, timeout - inference)
+        result = planners[mode](domain, problem, scores, timeout=left, **options)
+        result.inference_time = inference
+        return result
+    return method
+
+
+def run(methods: Mapping[str, Method], domain: Domain, problems: Sequence[Problem],
+        timeout: float | None = 60.0, progress: bool = True) -> pd.DataFrame:
+    """One row per method x problem, the methods interleaved problem by problem so that
+    a change in the machine's load touches all of them alike."""
+    rows = []
+    bar = tqdm(total=len(methods) * len(problems), disable=not progress, desc="runs")
+    for problem in problems:
+        for name, method in methods.items():
+            start = time.perf_counter()
+            result = method(domain, problem, timeout)
+            elapsed = time.perf_counter() - start
+            rows.append(row(name, problem, result, elapsed))
+            bar.update()
+    bar.close()
+    return pd.DataFrame(rows)
+
+
+def row(method: str, problem: Problem, result: PlanResult, elapsed: float) -> dict:
+    """The columns every experiment records (``benchmarks/results/*.csv``)."""
+    is_guided = isinstance(result, GuidedResult)
+    return {
+        "method": method,
+        "problem": problem.name,
+        "objects_total": len(problem.objects),
+        "solved": result.solved,
+        "reason": result.reason,
+        "time_s": elapsed,
+        "inference_s": result.inference_time if is_guided else 0.0,
+        "plan_length": result.length if result.solved else None,
+        "objects_used": result.objects_used if is_guided else len(problem.objects),
+        "iterations": result.iterations if is_guided else 1,
+    }
+
+
+def summary(rows: pd.DataFrame) -> pd.DataFrame:
+    """Per method, in the order first run: the thesis's columns.
+
+    Time is the mean over *all* problems (a failure costs what it took, up to the limit),
+    as the thesis's "time per problem"; plan length is over solved problems only.
+    """
+    grouped = rows.groupby("method", sort=False)
+    return pd.DataFrame({
+        "solved": grouped["solved"].sum().astype(int),
+        "problems": grouped["solved"].count(),
+        "failure rate": 1.0 - grouped["solved"].mean(),
+        "time mean (s)": grouped["time_s"].mean(),
+        "time std (s)": grouped["time_s"].std(ddof=0),
+        "plan length": grouped["plan_length"].mean(),
+        "objects used": grouped["objects_used"].mean(),
+    })
