@@ -2,5 +2,7 @@
 
 ``blocks`` generates the "many blocks in small piles" problems of PLOI's experiments
 (thesis 3.2); ``pddlgym`` reads PDDLGym's folders, whose domains list action predicates;
-``sgplan`` makes the SGPlan benchmark of AI2-THOR rooms (thesis 3.1).
+``sgplan`` makes the SGPlan benchmark of AI2-THOR rooms (thesis 3.1); ``house`` joins those
+rooms into building-scale houses with Taskography-style tasks (the future work of thesis
+section 5).
 """
