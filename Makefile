@@ -2,7 +2,7 @@ PYTHON ?= python3
 PY := .venv/bin/python
 STAMP := .venv/.installed
 
-.PHONY: venv .venv test test-slow lab demo bench clean
+.PHONY: venv .venv test test-slow lab demo bench screenshots clean
 
 venv .venv: $(STAMP)
 	$(PY) scripts/fetch_test_data.py
@@ -28,6 +28,9 @@ demo: venv
 
 bench: venv
 	$(PY) benchmarks/planner_speed.py
+
+screenshots: venv
+	$(PY) scripts/screenshots.py
 
 clean:
 	rm -rf .venv .cache .pytest_cache build dist tests/data/external

@@ -9,7 +9,6 @@ the plan leaves it. Needs Debian's chromium at /usr/bin/chromium (CI installs it
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
 from PIL import Image
@@ -18,15 +17,11 @@ from sgkit.domains.sgplan import make_spec, sgplan_domain, task_problem, task_sc
 from sgkit.planner import solve
 from sgkit.scenegraph.pddl import plan_scenes
 from sgkit.viz import scene3d
+from sgkit.viz.browser import CHROMIUM, MISSING_CHROMIUM, chromium, open_offline
 
-CHROMIUM = Path("/usr/bin/chromium")
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--enable-unsafe-swiftshader"]
 VIEWPORT = {"width": 900, "height": 600}
 
-pytestmark = pytest.mark.skipif(not CHROMIUM.exists(),
-                                reason="needs Debian's chromium at /usr/bin/chromium "
-                                       "(apt-get install chromium)")
+pytestmark = pytest.mark.skipif(not CHROMIUM.exists(), reason=MISSING_CHROMIUM)
 
 
 @pytest.fixture(scope="module")
@@ -42,22 +37,16 @@ def steps():
 def opened(steps, tmp_path_factory):
     """The page of the plan's scenes, open in headless Chromium, with what it tried to
     fetch and the script errors it raised."""
-    sync_playwright = pytest.importorskip("playwright.sync_api").sync_playwright
     folder = tmp_path_factory.mktemp("viz_browser")
     page_file = folder / "scene.html"
     page_file.write_text(scene3d.static_html(steps, frames_per_step=6), encoding="utf-8")
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=FLAGS)
-        page = browser.new_page(viewport=VIEWPORT)
-        errors, fetched = [], []
+    with chromium(VIEWPORT) as page:
+        errors: list[str] = []
         page.on("pageerror", lambda error: errors.append(str(error)))
-        page.route("**/*", lambda route: route.continue_() if route.request.url.startswith(
-            "file:") else (fetched.append(route.request.url), route.abort()))
-        page.goto(page_file.as_uri())
+        fetched = open_offline(page, page_file)
         page.wait_for_selector("canvas")
         page.wait_for_timeout(800)
         yield page, errors, fetched, folder
-        browser.close()
 
 
 def test_the_page_loads_offline_without_errors(opened):
