@@ -238,7 +238,7 @@ def run_benchmark(runs: list[Run], store: Store, dispatch: Dispatch | None = Non
     ``dispatch`` turns runs into records (default: this process); the store is written only
     here, by one process, so records never interleave. Returns counts for a summary line.
     """
-    from tqdm import tqdm
+    from tqdm.auto import tqdm     # a widget in a notebook, text in a terminal
 
     done = store.done()
     todo = [run for run in runs if run.key not in done]
