@@ -6,6 +6,10 @@ run on the same test problems under the same time limit. A method here is any fu
 and :func:`summary` reduces the rows to the thesis's columns: mean time, its standard
 deviation, failure rate and plan length. Time is wall-clock around the whole method, so a
 guided method pays for its inference and for every failed attempt.
+
+On scene graphs a further row is rule-based pruning (:func:`pruned`, Taskography's SCRUB
+as :mod:`sgkit.scenegraph.prune` writes it): the hand-written rival of a learned scorer;
+:func:`agenda` plans a conjunctive goal fact by fact over any scorer.
 """
 
 from __future__ import annotations
@@ -19,8 +23,8 @@ from tqdm.auto import tqdm
 from ..pddl import Domain, Problem
 from ..planner import solve
 from ..search.result import PlanResult
-from .guidance import Scorer
-from .planners import GuidedResult, incremental, one_shot, top_k
+from .guidance import Scorer, pruning_scorer
+from .planners import GuidedResult, goal_agenda, hierarchical, incremental, one_shot, top_k
 
 Method = Callable[[Domain, Problem, float | None], PlanResult]
 
@@ -33,10 +37,11 @@ def plain() -> Method:
 def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
     """Score the objects with ``scorer``, then plan with one of :mod:`.planners`' modes.
 
-    ``options`` go to the planner: ``gamma`` (incremental), ``threshold`` (one-shot), ``k``
-    (top-k). The scorer's time is recorded as ``inference_time``.
+    ``options`` go to the planner: ``gamma`` (incremental, hierarchical), ``threshold``
+    (one-shot), ``k`` (top-k). The scorer's time is recorded as ``inference_time``.
     """
-    planners = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k}
+    planners = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k,
+                "hierarchical": hierarchical}
     if mode not in planners:
         raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(planners)}")
 
@@ -51,25 +56,54 @@ def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
     return method
 
 
+def pruned() -> Method:
+    """SCRUB: prune the problem by the scene graph's rules, then plan once, no recourse.
+
+    This is the one-shot planner over :func:`~.guidance.pruning_scorer`'s 0/1 scores, so
+    the reduced plan is validated on the full problem like every guided plan, and the
+    pruning time is recorded as its ``inference_time``.
+    """
+    return guided(pruning_scorer(), "one-shot", threshold=1.0)
+
+
+def agenda(scorer: Scorer, **options) -> Method:
+    """Goal facts one at a time (:func:`~.planners.goal_agenda`), ``scorer`` called for
+    every step's goal; ``options`` (``gamma``) go to the planner."""
+    def method(domain: Domain, problem: Problem, timeout: float | None) -> PlanResult:
+        return goal_agenda(domain, problem, scorer, timeout=timeout, **options)
+    return method
+
+
 def run(methods: Mapping[str, Method], domain: Domain, problems: Sequence[Problem],
         timeout: float | None = 60.0, progress: bool = True) -> pd.DataFrame:
     """One row per method x problem, the methods interleaved problem by problem so that
-    a change in the machine's load touches all of them alike."""
+    a change in the machine's load touches all of them alike.
+
+    Besides wall-clock time (``time_s``, the thesis's measure) each row has the process's
+    CPU time (``cpu_s``): on a shared machine a busy neighbour stretches the first, hardly
+    the second, so the two together tell slowness from interference.
+    """
     rows = []
     bar = tqdm(total=len(methods) * len(problems), disable=not progress, desc="runs")
     for problem in problems:
         for name, method in methods.items():
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             result = method(domain, problem, timeout)
             elapsed = time.perf_counter() - start
             rows.append(row(name, problem, result, elapsed))
+            rows[-1]["cpu_s"] = time.process_time() - cpu
             bar.update()
     bar.close()
     return pd.DataFrame(rows)
 
 
 def row(method: str, problem: Problem, result: PlanResult, elapsed: float) -> dict:
-    """The columns every experiment records (``benchmarks/results/*.csv``)."""
+    """The columns every experiment records (``benchmarks/results/*.csv``).
+
+    ``ground_s`` and ``search_s`` split the planner's part of ``time_s`` (summed over a
+    guided method's attempts), so a report can say where a slow method's time went;
+    ``evaluated`` (heuristic evaluations) turns search time into time per evaluation.
+    """
     is_guided = isinstance(result, GuidedResult)
     return {
         "method": method,
@@ -79,6 +113,9 @@ def row(method: str, problem: Problem, result: PlanResult, elapsed: float) -> di
         "reason": result.reason,
         "time_s": elapsed,
         "inference_s": result.inference_time if is_guided else 0.0,
+        "ground_s": result.ground_time,
+        "search_s": result.search_time,
+        "evaluated": result.evaluated,
         "plan_length": result.length if result.solved else None,
         "objects_used": result.objects_used if is_guided else len(problem.objects),
         "iterations": result.iterations if is_guided else 1,

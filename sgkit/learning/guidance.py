@@ -15,6 +15,8 @@ learning adds:
 * :func:`model_scorer`: a trained GNN or GAT checkpoint's scores.
 * :func:`label_scorer`: the *oracle*: 1 for the objects of a label set, 0 for the others;
   what a perfect scorer trained on those labels would say.
+* :func:`pruning_scorer`: on scene graphs, Taskography's SCRUB rules as scores: 1 for the
+  objects :mod:`sgkit.scenegraph.prune` keeps, 0 for the rest; the hand-written rival.
 
 Every scorer is a plain function ``(domain, problem) -> {object: score}``.
 """
@@ -28,6 +30,7 @@ import networkx as nx
 
 from ..pddl import Domain, Problem
 from ..pddl.model import And, Exists, Forall, Formula, Imply, Not, Or, goal_objects
+from ..scenegraph.prune import relevant_objects
 
 Scorer = Callable[[Domain, Problem], dict[str, float]]
 
@@ -93,6 +96,16 @@ def label_scorer(positives: Iterable[str]) -> Scorer:
 
     def scores(domain: Domain, problem: Problem) -> dict[str, float]:
         return {o.name: 1.0 if o.name in chosen else 0.0 for o in problem.objects}
+    return scores
+
+
+def pruning_scorer() -> Scorer:
+    """1.0 for :func:`~sgkit.scenegraph.prune.relevant_objects` (rule-based pruning), 0.0
+    for every other object: with a one-shot planner at threshold 1 this is "prune, then
+    plan"; like every scorer it is conditioned on the goal it is given."""
+    def scores(domain: Domain, problem: Problem) -> dict[str, float]:
+        kept = relevant_objects(problem, domain)
+        return {o.name: 1.0 if o.name in kept else 0.0 for o in problem.objects}
     return scores
 
 

@@ -20,6 +20,9 @@ over fewer objects.
   does, thesis 2.4.2b): a room scores as its best object; the incremental planner runs on
   the best room's objects; if that fails, the best room is kept whole and the incremental
   planner runs on the second room's objects, and so on.
+* :func:`goal_agenda`: a conjunctive goal one fact at a time (FF's goal agenda), each step
+  with the incremental planner on the objects scored for that step's goal: on house
+  rearrangements, ten short searches on small problems instead of one long one.
 
 On scene-graph problems (the SGPlan and house domains) an object is useless without what
 supports it, so keeping an object also keeps its ancestors (receptacle, the bowl it is in,
@@ -36,16 +39,17 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..errors import PDDLError
+from ..grounding.task import Operator
 from ..pddl import Domain, Problem
-from ..pddl.model import goal_objects
+from ..pddl.model import And, Atom, Formula, Not, goal_objects, is_variable
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve
 from ..scenegraph import SceneGraph, prune
 from ..search.result import PlanResult
 from ..validate import validate_plan
-from .guidance import make_scorer
+from .guidance import Scorer, make_scorer
 
 Closure = Callable[[set[str]], set[str]]
 MODES = ("incremental", "one-shot", "top-k", "hierarchical")
@@ -91,20 +95,20 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
         hierarchy = prune.hierarchy_of(domain)
     except PDDLError:
         return set
-    # The helpers of sgkit.scenegraph.prune, applied to a given set instead of its seeds.
-    parents = prune._parents(problem, hierarchy)
-    needs = prune._needs(problem, hierarchy, parents)
-    in_scene = set(parents) | {p for ps in parents.values() for p in ps}
+    # Rules 2 and 3 of sgkit.scenegraph.prune, applied to a given set instead of its seeds.
+    parents = prune.parents_of(problem, hierarchy)
+    needs = prune.needs_of(problem, hierarchy, parents)
+    in_scene = prune.scene_nodes(parents)
     supertypes = domain.supertypes()
     agents = {o.name for o in problem.objects
               if any(hierarchy.agent_type in supertypes.get(t, (t,)) for t in o.types)}
     always = agents | goal_objects(problem.goal)
 
     def closure(keep: set[str]) -> set[str]:
-        kept = prune._reach(set(keep) | always, needs)
-        doors = prune._door_paths(kept, agents, parents, problem, hierarchy)
-        kept = prune._reach(kept | doors, needs)
-        return kept | prune._attributes(kept, in_scene, problem)
+        kept = prune.reachable(set(keep) | always, needs)
+        doors = prune.door_paths(kept, agents, parents, problem, hierarchy)
+        kept = prune.reachable(kept | doors, needs)
+        return kept | prune.attribute_objects(kept, in_scene, problem)
     return closure
 
 
@@ -250,11 +254,11 @@ def room_members(domain: Domain, problem: Problem,
     if scene is not None:
         inside = {room: {room, *scene.descendants(room)} for room in scene.nodes("room")}
         return {room: [n for n in names if n in inside[room]] for room in inside}
-    parents = prune._parents(problem, prune.hierarchy_of(domain))
+    parents = prune.parents_of(problem, prune.hierarchy_of(domain))
     supertypes = domain.supertypes()
     rooms = [o.name for o in problem.objects
              if any("room" in supertypes.get(t, (t,)) for t in o.types)]
-    above = {n: prune._reach({n}, parents) for n in names}
+    above = {n: prune.reachable({n}, parents) for n in names}
     return {room: [n for n in names if room in above[n]] for room in rooms}
 
 
@@ -265,9 +269,11 @@ def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
                  scene: SceneGraph | None = None) -> GuidedResult:
     """Rooms first: rooms are ranked by their best object's score and taken in that order;
     the incremental planner runs over the objects of each new room, with the rooms before
-    it kept whole (objects in no room, such as the robot, always take part). The rooms are
-    those of :func:`room_members`; a problem without any is one room, and this is then
-    :func:`incremental`. Needs a scene-graph problem."""
+    it kept whole. Objects in no room (the robot, the slots of its bag, the class objects)
+    join through :func:`support_closure` only, which keeps the robot and the classes of
+    the kept objects: keeping every class would multiply the ground ``place`` actions.
+    The rooms are those of :func:`room_members`; a problem without any is one room, and
+    this is then :func:`incremental`. Needs a scene-graph problem."""
     if not is_scene_problem(domain):
         raise ValueError(f"domain '{domain.name}' writes no scene graph: hierarchical "
                          "guidance needs rooms (use incremental)")
@@ -275,8 +281,7 @@ def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
                or {problem.name: [o.name for o in problem.objects]})
     ranked = sorted(members, key=lambda room: -max((scores.get(o, 0.0) for o in members[room]),
                                                    default=0.0))
-    in_rooms = {o for names in members.values() for o in names}
-    base = {o.name for o in problem.objects if o.name not in in_rooms}
+    base: set[str] = set()
     attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
     closure = support_closure(domain, problem)
     for room in ranked:
@@ -285,6 +290,94 @@ def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
                 return attempts.result
         base |= set(members[room])
     return attempts.result
+
+
+def agenda(goal: Formula) -> list[Formula]:
+    """The goal as a list of ground literals to reach one after another, or ``[]`` when it
+    is not a conjunction of ground atoms and negated ground atoms (SGPlan's existential
+    goals are not: no one fact of them can be planned for alone)."""
+    parts = list(goal.parts) if isinstance(goal, And) else [goal]
+    for part in parts:
+        atom = part.formula if isinstance(part, Not) else part
+        if not isinstance(atom, Atom) or any(is_variable(a) for a in atom.args):
+            return []
+    return parts
+
+
+def goal_agenda(domain: Domain, problem: Problem, scorer: Scorer, gamma: float = 0.9,
+                timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
+                heuristic: str = DEFAULT_HEURISTIC,
+                node_limit: int | None = None) -> GuidedResult:
+    """Goal facts one at a time, each with PLOI's incremental planner.
+
+    A rearrangement goal is a conjunction of facts that hardly interact (this item there,
+    that one elsewhere), and FF's *goal agenda* (Koehler and Hoffmann 2000) plans for such
+    facts in turn: step i plans for the first i facts from the state the steps before it
+    reached, so each search is short, and its problem, the objects ``scorer`` rates for
+    *that step's* goal with their support closure, is small. The scorer is called once
+    per step, since object importance depends on the goal (its time is ``inference_time``).
+    The step plans together are validated on the full problem. A goal that is no
+    :func:`agenda`, a step that fails or a whole plan that is invalid falls back to
+    :func:`incremental` on the whole problem for the time left, so the planner stays
+    complete in the limit.
+    """
+    deadline = None if timeout is None else time.perf_counter() + timeout
+    options = {"strategy": strategy, "heuristic": heuristic, "node_limit": node_limit}
+    total = GuidedResult(False, reason="failed", objects_total=len(problem.objects))
+    facts = agenda(problem.goal)
+    if len(facts) > 1:
+        plan = _step_by_step(domain, problem, facts, scorer, gamma, deadline, options, total)
+        if plan is not None:
+            total.plan = plan
+            if validate_plan(domain, problem, total.actions).valid:
+                total.solved, total.reason = True, "solved"
+                return total
+            total.invalid_plans += 1
+    found = _scored(domain, problem, scorer, gamma, deadline, options, total)
+    total.solved, total.plan, total.reason = found.solved, found.plan, found.reason
+    return total
+
+
+def _step_by_step(domain: Domain, problem: Problem, facts: list[Formula], scorer: Scorer,
+                  gamma: float, deadline: float | None, options: dict,
+                  total: GuidedResult) -> list[Operator] | None:
+    """The steps of :func:`goal_agenda`: their plans one after the other, or None as soon
+    as a step finds no plan."""
+    state, plan = problem, []
+    for i in range(1, len(facts) + 1):
+        step = replace(state, goal=And(tuple(facts[:i])))
+        found = _scored(domain, step, scorer, gamma, deadline, options, total)
+        if not found.solved:
+            return None
+        plan += found.plan
+        state = _progressed(domain, step, found)
+    return plan
+
+
+def _scored(domain: Domain, problem: Problem, scorer: Scorer, gamma: float,
+            deadline: float | None, options: dict, total: GuidedResult) -> GuidedResult:
+    """Score ``problem``, run :func:`incremental` until ``deadline``, add up the books."""
+    start = time.perf_counter()
+    scores = scorer(domain, problem)
+    total.inference_time += time.perf_counter() - start
+    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+    found = incremental(domain, problem, scores, gamma, remaining, **options)
+    for counter in ("iterations", "expanded", "generated", "evaluated", "search_time",
+                    "ground_time", "invalid_plans"):
+        setattr(total, counter, getattr(total, counter) + getattr(found, counter))
+    total.peak_frontier = max(total.peak_frontier, found.peak_frontier)
+    total.thresholds += found.thresholds
+    total.objects_used, total.kept = found.objects_used, found.kept
+    return found
+
+
+def _progressed(domain: Domain, problem: Problem, found: GuidedResult) -> Problem:
+    """``problem`` starting where ``found``'s plan ends: the facts still true in their
+    order, then the new ones sorted (so that the next step's search is deterministic)."""
+    final = validate_plan(domain, problem, found.actions).final_state
+    kept = [atom for atom in problem.init if atom in final]
+    new = sorted(final - set(problem.init), key=lambda atom: (atom.predicate, atom.args))
+    return replace(problem, init=tuple(kept + new))
 
 
 # --- from the command line -------------------------------------------------------------------

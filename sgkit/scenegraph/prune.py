@@ -25,7 +25,11 @@ The rules, applied to a problem's init facts (the scene graph written as PDDL):
    every kept room, so the agent can still get there.
 
 What a domain's facts mean as a scene graph is a :class:`Hierarchy`; sgkit knows those of
-its house domain and of the SGPlan domain. Pruning is sound for these domains as long as
+its house domain and of the SGPlan domain. The rules' parts are public (:func:`parents_of`,
+:func:`needs_of`, :func:`scene_nodes`, :func:`reachable`, :func:`door_paths`,
+:func:`attribute_objects`) because
+PLOI's planners apply rules 2 and 3 to the objects a scorer picks
+(:func:`sgkit.learning.planners.support_closure`). Pruning is sound for these domains as long as
 the dropped objects are truly irrelevant, but not proven so: callers validate the plan of
 a pruned problem on the full problem (:func:`sgkit.validate.validate_plan`), as PLOI does.
 """
@@ -91,17 +95,17 @@ def prune(problem: Problem, domain: Domain) -> Problem:
 def relevant_objects(problem: Problem, domain: Domain) -> set[str]:
     """The objects the three rules keep."""
     h = hierarchy_of(domain)
-    parents = _parents(problem, h)
-    needs = _needs(problem, h, parents)
-    in_scene = set(parents) | {p for ps in parents.values() for p in ps}
+    parents = parents_of(problem, h)
+    needs = needs_of(problem, h, parents)
+    in_scene = scene_nodes(parents)
     kinds = _kinds(problem, domain)
     agents = {name for name, types in kinds.items() if h.agent_type in types}
     quantified = _quantified_types(problem.goal) - {h.place_type}
     seeds = (agents | goal_objects(problem.goal) | tools(problem, domain)
              | {name for name, types in kinds.items() if types & quantified})
-    keep = _reach(seeds, needs)
-    keep = _reach(keep | _door_paths(keep, agents, parents, problem, h), needs)
-    return keep | _attributes(keep, in_scene, problem)
+    keep = reachable(seeds, needs)
+    keep = reachable(keep | door_paths(keep, agents, parents, problem, h), needs)
+    return keep | attribute_objects(keep, in_scene, problem)
 
 
 # --- rule 1: seeds ---------------------------------------------------------------------------
@@ -202,14 +206,23 @@ def _effect_literals(effect: Effect, condition: Formula | None = None
 
 # --- rule 2: ancestors -----------------------------------------------------------------------
 
-def _parents(problem: Problem, h: Hierarchy) -> dict[str, list[str]]:
-    """Child -> its parents in the support facts of the initial state."""
+def parents_of(problem: Problem, h: Hierarchy) -> dict[str, list[str]]:
+    """Child -> its parents in the support facts of the initial state.
+
+    This is the scene graph's tree read back out of PDDL (``(in apple_1 fridge_1)`` makes
+    the fridge a parent of the apple); an item has one parent, the robot two (place, room).
+    """
     return _edges(problem, h.support)
 
 
-def _needs(problem: Problem, h: Hierarchy, parents: dict[str, list[str]]
-           ) -> dict[str, list[str]]:
-    """Object -> what keeping it requires: its parents, and what is anchored to it."""
+def needs_of(problem: Problem, h: Hierarchy, parents: dict[str, list[str]]
+             ) -> dict[str, list[str]]:
+    """Object -> what keeping it requires: its parents, and what is anchored to it.
+
+    ``parents`` is :func:`parents_of`'s map. Following these edges from a set of objects
+    (:func:`reachable`) gives rule 2's closure: an item needs its receptacle, a receptacle
+    its place, a place its room, and in SGPlan a location the receptacle standing there.
+    """
     needs = {node: list(ps) for node, ps in parents.items()}
     for node, anchored in _edges(problem, h.anchors).items():
         needs.setdefault(node, []).extend(anchored)
@@ -228,8 +241,17 @@ def _edges(problem: Problem, patterns: tuple[tuple[str, int, int], ...]
     return edges
 
 
-def _reach(nodes: set[str], edges: dict[str, list[str]]) -> set[str]:
-    """``nodes`` and everything their edges lead to, transitively."""
+def scene_nodes(parents: dict[str, list[str]]) -> set[str]:
+    """The objects of the scene graph: every child and parent of :func:`parents_of`'s map."""
+    return set(parents) | {p for ps in parents.values() for p in ps}
+
+
+def reachable(nodes: set[str], edges: dict[str, list[str]]) -> set[str]:
+    """``nodes`` and everything their edges lead to, transitively.
+
+    With :func:`parents_of`'s edges that is a set with all its ancestors; with
+    :func:`needs_of`'s, a set with everything it needs.
+    """
     found, frontier = set(nodes), list(nodes)
     while frontier:
         for other in edges.get(frontier.pop(), []):
@@ -239,12 +261,12 @@ def _reach(nodes: set[str], edges: dict[str, list[str]]) -> set[str]:
     return found
 
 
-def _attributes(keep: set[str], in_scene: set[str], problem: Problem) -> set[str]:
+def attribute_objects(keep: set[str], in_scene: set[str], problem: Problem) -> set[str]:
     """The objects outside the scene graph that belong with what is kept.
 
-    An object in no support fact is an attribute (a class such as ``appletype``) or a
-    resource (a slot of the bag): kept when a fact ties it to a kept scene object, or when
-    no fact ties it to any scene object at all.
+    An object in no support fact (not in ``in_scene``, :func:`scene_nodes`) is an
+    attribute (a class such as ``appletype``) or a resource (a slot of the bag): kept when
+    a fact ties it to a kept scene object, or when no fact ties it to any scene object.
     """
     ties: dict[str, set[str]] = {o.name: set() for o in problem.objects
                                  if o.name not in in_scene}
@@ -258,9 +280,9 @@ def _attributes(keep: set[str], in_scene: set[str], problem: Problem) -> set[str
 
 # --- rule 3: doors -----------------------------------------------------------------------------
 
-def _door_paths(keep: set[str], agents: set[str], parents: dict[str, list[str]],
+def door_paths(keep: set[str], agents: set[str], parents: dict[str, list[str]],
                 problem: Problem, h: Hierarchy) -> set[str]:
-    """The door places and rooms between the agents' rooms and every kept room.
+    """The door places and rooms between the agents' rooms and every kept room (rule 3).
 
     Rooms are the parents of door places; two rooms are adjacent when a door fact joins
     their places. A breadth-first search from the agents' rooms finds each kept room's
@@ -276,7 +298,7 @@ def _door_paths(keep: set[str], agents: set[str], parents: dict[str, list[str]],
             p, q = atom.args
             doors.setdefault(room[p], []).append((p, q, room[q]))
     rooms = set(room.values())
-    start = sorted(rooms & _reach(agents, parents))
+    start = sorted(rooms & reachable(agents, parents))
     came_from: dict[str, tuple[str, str, str] | None] = {r: None for r in start}
     queue = deque(start)
     while queue:

@@ -1,0 +1,613 @@
+"""Thesis Tables 9-11 and Figure 20 with sgkit: PLOI, GAT, GAT-Regr and GAT-Spatial on Blocks.
+
+Thesis 4.2.2 trains object scorers on 40 Blocks problems of 10-15 blocks and tests them on
+10 problems of 15-55 (here :func:`sgkit.learning.suites.blocks_suite` ``("b")``). Its rows,
+all run here on the same problems under the same time limit
+(:func:`sgkit.learning.experiments.run`), every plan validated on the full problem:
+
+* the plain planner on the full problem (the thesis's FD column; here sgkit's own planner);
+* random guidance and K-NN guidance with PLOI's incremental planner (thesis 3.2.1, Table 9);
+* PLOI: the GNN trained on greedy sufficient object sets, incremental and one-shot;
+* GAT: the graph attention network with its relation head (3.2.2), same labels;
+* GAT-Regr: the GAT trained on regression-planner labels (3.2.3), one-shot as in the thesis
+  (and incremental as an extra row);
+* GAT-Spatial: the GAT with pile/height node attributes and goal-edge distances (3.2.4).
+
+It also reports what the thesis only describes: how many relations the GAT's second head
+keeps at its threshold, and whether the goal's relations are among them; and whether the
+three labellers of :mod:`sgkit.learning.labels` agree on these problems (they did: see the
+report's "Labels" section for why).
+
+Usage::
+
+    .venv/bin/python benchmarks/learning_blocks_gat.py --train   # label, train, then measure
+    .venv/bin/python benchmarks/learning_blocks_gat.py           # measure the shipped models
+    .venv/bin/python benchmarks/learning_blocks_gat.py --quick   # smoke test, benchmarks/out/quick/
+
+``--train`` writes the four checkpoints to ``--models`` (default ``data/models/``) with fixed
+seeds, and the labels to ``results/learning_blocks_gat-labels.csv``; regression labelling gets
+``--regression-timeout`` seconds a problem (10: at the library's default of 5 s, 6 of the 40
+regressions did not finish on this loaded machine). Each method runs ``--repeats`` times on
+each problem (default 3) and the run of median time counts. The measurement writes
+``learning_blocks_gat.md``, ``figures/learning_blocks_gat-*.png`` and
+``results/learning_blocks_gat.csv`` under ``--out`` (default ``benchmarks/``; a ``--quick``
+run, which would train its models for 5 epochs only, defaults to the git-ignored
+``benchmarks/out/quick/``, and with ``--train`` it wants a ``--models`` folder of its own).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import shlex
+import sys
+import time
+from dataclasses import dataclass, replace
+from datetime import datetime
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import pandas as pd
+import torch
+from tqdm import tqdm
+
+from sgkit.learning import experiments, labels, thesis_numbers
+from sgkit.learning.graphs import goal_atoms
+from sgkit.learning.guidance import knn_scorer, random_scorer
+from sgkit.learning.suites import Suite, blocks_suite
+from sgkit.learning.training import TrainConfig, TrainedModel, train
+from sgkit.pddl import Domain, Problem
+from sgkit.pddl.model import goal_objects
+
+ROOT = Path(__file__).resolve().parent.parent
+NAME = "learning_blocks_gat"
+SEED = 0
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """A shipped model: which labels it learns from and how it is trained."""
+
+    name: str                # file stem in data/models/
+    labels: str              # a key of sgkit.learning.labels.LABELERS
+    config: TrainConfig
+
+
+CHECKPOINTS = (
+    Checkpoint("ploi-blocks-b", "sufficient", TrainConfig(model="gnn", seed=SEED)),
+    Checkpoint("gat-blocks-b", "sufficient", TrainConfig(model="gat", seed=SEED)),
+    Checkpoint("gat-regr-blocks-b", "regression", TrainConfig(model="gat", seed=SEED)),
+    Checkpoint("gat-spatial-blocks-b", "sufficient",
+               TrainConfig(model="gat", spatial=True, seed=SEED)),
+)
+GAT_MODELS = ("gat-blocks-b", "gat-regr-blocks-b", "gat-spatial-blocks-b")
+
+# Our rows, in the thesis's order, each with the thesis's column name (Tables 9-11).
+THESIS_NAMES = {
+    "plain planner": "FD",
+    "random": "RAND",
+    "K-NN": "K-NN",
+    "PLOI": "PLOI",
+    "PLOI one-shot": "PLOI 1-SHOT",
+    "GAT": "GAT",
+    "GAT-Regr (one-shot)": "GAT-REGR",
+    "GAT-Spatial": "GAT-SPATIAL",
+}
+BASELINES = ("plain planner", "random", "K-NN")
+INCREMENTAL = ("random", "K-NN", "PLOI", "GAT", "GAT-Spatial", "GAT-Regr (incremental)")
+
+
+WHY_IDENTICAL = """
+Why the labels coincide. The code does not make them equal (three different searches), the
+problems do: in these Blocks problems the blocks a plan must touch are forced. They are the
+goal's blocks, every block piled above a block that must move or be built on (it must be
+unstacked first), and the block each moved block stands on (its `unstack` names it; without
+it the block has neither `ontable` nor `on` and cannot be picked up). Dropping any other
+block changes nothing the goal's blocks can do, so the greedy sufficient-set search, which
+gives every object its own try (`sgkit.learning.labels`), ends at exactly that set, and
+neither the forward plan nor the regressed trajectory touches another block. The thesis's
+labels differ here: its step 5 stops at the first object that cannot be dropped, which
+leaves irrelevant objects labelled positive, the noise its regression labels removed.
+"""
+
+
+# --- the suite ------------------------------------------------------------------------------
+
+def suite(quick: bool) -> Suite:
+    """Suite b; in quick mode 6 training problems and the 2 smallest test problems."""
+    full = blocks_suite("b")
+    if not quick:
+        return full
+    smallest = sorted(full.test, key=lambda p: len(p.objects))[:2]
+    return replace(full, train=full.train[:6], test=tuple(smallest))
+
+
+# --- training -------------------------------------------------------------------------------
+
+def label_all(data: Suite, regression_timeout: float
+              ) -> tuple[dict[str, dict[str, set[str]]], dict[str, float], set[str]]:
+    """Every training problem labelled by all three labellers; seconds per labeller; the
+    problems whose regression had to fall back (see :func:`regression_labels`).
+
+    Plan labels are not trained on; they are computed to check whether the labellers agree.
+    """
+    fell_back: set[str] = set()
+
+    def regression(problem: Problem) -> set[str]:
+        positives, on_full_problem = regression_labels(data.domain, problem, regression_timeout)
+        if not on_full_problem:
+            fell_back.add(problem.name)
+        return positives
+
+    labellers = {"sufficient": lambda p: labels.sufficient_objects(data.domain, p, seed=SEED),
+                 "regression": regression,
+                 "plan": lambda p: labels.plan_objects(data.domain, p)}
+    sets: dict[str, dict[str, set[str]]] = {}
+    seconds: dict[str, float] = {}
+    for method, labeller in labellers.items():
+        start = time.perf_counter()
+        sets[method] = {problem.name: labeller(problem) for problem in
+                        tqdm(data.train, desc=f"{method} labels", unit="problem")}
+        seconds[method] = time.perf_counter() - start
+    return sets, seconds, fell_back
+
+
+def regression_labels(domain: Domain, problem: Problem, timeout: float) -> tuple[set[str], bool]:
+    """GAT-Regr labels, and whether the regression ran on the full problem.
+
+    This is :func:`sgkit.learning.labels.regression_objects` with its fallback taken in two
+    steps, to tell which problems needed it: a regression that does not finish in
+    ``timeout`` seconds is run again on the problem restricted to a plan's objects, and its
+    labels are then a subset of the plan labels *by construction*.
+    """
+    try:
+        return labels.regression_objects(domain, problem, timeout, fallback=False), True
+    except ValueError:
+        reduced = problem.restrict(labels.plan_objects(domain, problem), domain)
+        return labels.regression_objects(domain, reduced, timeout, fallback=False), False
+
+
+def train_all(data: Suite, models: Path, out: Path, quick: bool,
+              regression_timeout: float) -> list[dict]:
+    """Label the training problems, train the four checkpoints, write them and the labels.
+
+    Returns one line per checkpoint for the report: label and training seconds, epochs.
+    """
+    sets, label_seconds, fell_back = label_all(data, regression_timeout)
+    write_labels(data, sets, fell_back, out / "results" / f"{NAME}-labels.csv")
+    models.mkdir(parents=True, exist_ok=True)
+    lines = []
+    for checkpoint in CHECKPOINTS:
+        config = replace(checkpoint.config, epochs=5) if quick else checkpoint.config
+        examples = [(data.domain, p, sets[checkpoint.labels][p.name]) for p in data.train]
+        load = os.getloadavg()[0]
+        start = time.perf_counter()
+        model = train(examples, config)
+        seconds = time.perf_counter() - start
+        model.save(models / f"{checkpoint.name}.pt")
+        lines.append({"checkpoint": checkpoint.name, "labels": checkpoint.labels,
+                      "label_s": label_seconds[checkpoint.labels], "train_s": seconds,
+                      "epochs": len(model.history), "load": load})
+    return lines
+
+
+def write_labels(data: Suite, sets: dict[str, dict[str, set[str]]], fell_back: set[str],
+                 path: Path) -> None:
+    """One row per training problem: the three label sets, whether they coincide, and
+    whether the regression ran on the full problem."""
+    rows = []
+    for problem in data.train:
+        named = {method: sets[method][problem.name] for method in sets}
+        rows.append({"problem": problem.name, "blocks": len(problem.objects),
+                     "goal_objects": len(goal_objects(problem.goal)),
+                     **{method: " ".join(sorted(s)) for method, s in named.items()},
+                     "identical": named["sufficient"] == named["regression"] == named["plan"],
+                     "regression_on_full_problem": problem.name not in fell_back})
+    path.parent.mkdir(parents=True, exist_ok=True)
+    pd.DataFrame(rows).to_csv(path, index=False)
+
+
+# --- measuring ------------------------------------------------------------------------------
+
+def load_models(folder: Path) -> dict[str, TrainedModel]:
+    """The four checkpoints by name; a missing one ends the script with a one-line hint."""
+    loaded = {}
+    for checkpoint in CHECKPOINTS:
+        path = folder / f"{checkpoint.name}.pt"
+        if not path.is_file():
+            sys.exit(f"{NAME}: no checkpoint {path}; make them with --train")
+        loaded[checkpoint.name] = TrainedModel.load(path)
+    return loaded
+
+
+def methods(models: dict[str, TrainedModel], gamma: float,
+            threshold: float) -> dict[str, experiments.Method]:
+    """The rows of Table 9 (and one extra: GAT-Regr with the incremental planner)."""
+    def incremental(name: str) -> experiments.Method:
+        return experiments.guided(models[name].scores, "incremental", gamma=gamma)
+
+    def one_shot(name: str) -> experiments.Method:
+        return experiments.guided(models[name].scores, "one-shot", threshold=threshold)
+
+    return {
+        "plain planner": experiments.plain(),
+        "random": experiments.guided(random_scorer(SEED), "incremental", gamma=gamma),
+        "K-NN": experiments.guided(knn_scorer(), "incremental", gamma=gamma),
+        "PLOI": incremental("ploi-blocks-b"),
+        "PLOI one-shot": one_shot("ploi-blocks-b"),
+        "GAT": incremental("gat-blocks-b"),
+        "GAT-Regr (one-shot)": one_shot("gat-regr-blocks-b"),
+        "GAT-Spatial": incremental("gat-spatial-blocks-b"),
+        "GAT-Regr (incremental)": incremental("gat-regr-blocks-b"),
+    }
+
+
+def measure(chosen: dict[str, experiments.Method], data: Suite, timeout: float,
+            repeats: int) -> pd.DataFrame:
+    """Every method on every test problem ``repeats`` times (each time interleaved, see
+    :func:`sgkit.learning.experiments.run`); per method and problem, the run of median time.
+
+    The machine is shared, and one run of a 0.1 s planner can take ten times that when
+    another process wakes up; the median of three keeps one such hiccup out of the tables.
+    """
+    runs = pd.concat([experiments.run(chosen, data.domain, data.test, timeout)
+                      for _ in range(repeats)], ignore_index=True)
+    median = runs.groupby(["method", "problem"], sort=False)["time_s"].apply(
+        lambda times: times.sort_values().index[len(times) // 2])
+    return runs.loc[median.values].reset_index(drop=True)
+
+
+def predictions(models: dict[str, TrainedModel], data: Suite,
+                threshold: float) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """What the models predict on each test problem, compared with a plan's objects.
+
+    Objects: the objects scoring at least ``threshold`` and the goal's (what the one-shot
+    planner keeps) against the objects a plan on the full problem acts on
+    (:func:`sgkit.learning.labels.plan_objects`), for every model. Relations, for each GAT:
+    the facts its relation head keeps at the model's relation threshold, among them the
+    *goal* relations (the goal's binary facts) and the *needed* ones (init facts between
+    two of the plan's objects).
+    """
+    objects, relations = [], []
+    for problem in data.test:
+        needed_objects = labels.plan_objects(data.domain, problem)
+        for checkpoint in CHECKPOINTS:
+            model = models[checkpoint.name]
+            scores = model.scores(data.domain, problem)
+            chosen = ({o for o, score in scores.items() if score >= threshold}
+                      | goal_objects(problem.goal))
+            objects.append({"model": checkpoint.name, "problem": problem.name,
+                            "objects": len(scores), "plan objects": len(needed_objects),
+                            "predicted": len(chosen), "missed": len(needed_objects - chosen),
+                            "extra": len(chosen - needed_objects),
+                            "exact": chosen == needed_objects})
+        goal = goal_relations(problem)
+        for name in GAT_MODELS:
+            model = models[name]
+            scores = model.relation_scores(data.domain, problem)
+            kept = {r for r, s in scores.items() if s >= model.config.relation_threshold}
+            needed = {r for r in scores if r not in goal
+                      and r[0] in needed_objects and r[1] in needed_objects}
+            relations.append({"model": name, "problem": problem.name,
+                              "relations": len(scores), "kept": len(kept),
+                              "goal": len(goal), "goal kept": len(goal & kept),
+                              "needed": len(needed), "needed kept": len(needed & kept),
+                              "other kept": len(kept - goal - needed)})
+    return pd.DataFrame(objects), pd.DataFrame(relations)
+
+
+def goal_relations(problem: Problem) -> set[tuple[str, str, str]]:
+    """The goal's binary facts as relations (sender, receiver, predicate)."""
+    return {(a.args[0], a.args[1], a.predicate) for a in goal_atoms(problem.goal)
+            if len(a.args) == 2}
+
+
+# --- the report -----------------------------------------------------------------------------
+
+def fmt(value, digits: int = 3) -> str:
+    """A table cell: floats to ``digits`` places, a missing number as "-"."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
+
+
+def markdown(frame: pd.DataFrame) -> str:
+    """A DataFrame as a Markdown table (its index as the first column)."""
+    header = [frame.index.name or ""] + [str(c) for c in frame.columns]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for index, row in frame.astype(object).iterrows():
+        lines.append("| " + " | ".join([str(index)] + [fmt(v) for v in row]) + " |")
+    return "\n".join(lines)
+
+
+def table9(rows: pd.DataFrame) -> pd.DataFrame:
+    """Our summary, with the thesis's time, time std and failure rate beside."""
+    ours = experiments.summary(rows)
+    ours.index.name = "method"
+    thesis = thesis_numbers.TABLE_9
+    for column, key in (("time (thesis)", "time"), ("time std (thesis)", "time_std"),
+                        ("failure rate (thesis)", "fail")):
+        ours[column] = [thesis.get(THESIS_NAMES.get(m, ""), {}).get(key, math.nan)
+                        for m in ours.index]
+    return ours
+
+
+def per_problem(rows: pd.DataFrame, column: str, thesis: dict[str, dict[str, float]],
+                digits: int) -> str:
+    """Tables 10 and 11: one column per test problem, failures as "-", then mean and std
+    over the solved problems (as the thesis computes them); the thesis's rows below."""
+    problems = list(dict.fromkeys(rows["problem"]))
+    short = [f"T{i + 1}" for i in range(len(problems))]
+    header = "| model | " + " | ".join(short) + " | mean | std |"
+    lines = [header, "|" + "---|" * (len(short) + 3)]
+    for method, group in rows.groupby("method", sort=False):
+        if method in BASELINES:             # the thesis's Tables 10-11 show models only
+            continue
+        values = [group[(group.problem == p) & group.solved][column] for p in problems]
+        cells = [fmt(float(v.iloc[0]), digits) if len(v) else "-" for v in values]
+        solved = group[group.solved][column].astype(float)
+        lines.append(f"| {method} | " + " | ".join(cells)
+                     + f" | {fmt(solved.mean(), digits)} | {fmt(solved.std(ddof=0), digits)} |")
+    for name, numbers in thesis.items():
+        cells = [fmt(numbers.get(t), digits) for t in short]
+        lines.append(f"| {name} (thesis) | " + " | ".join(cells)
+                     + f" | {fmt(numbers.get('mean'), digits)} | "
+                     f"{fmt(numbers.get('std'), digits)} |")
+    names = ", ".join(f"T{i + 1} = {p}" for i, p in enumerate(problems))
+    return "\n".join(lines) + f"\n\nOur problems: {names}."
+
+
+def figure20(rows: pd.DataFrame, path: Path) -> None:
+    """Thesis Figure 20: time per problem against plan length (left) and against task
+    completion (right), one point per method, error bars one standard deviation of the
+    time; ours above, the thesis's (Tables 9 and 11) below. Points are named (methods
+    that keep the same objects find the same plans and fall on one spot: ours get a legend)."""
+    table = experiments.summary(rows)
+    ours = {m: (line["plan length"], 1.0 - line["failure rate"], line["time mean (s)"],
+                line["time std (s)"]) for m, line in table.iterrows()}
+    thesis = {name: (thesis_numbers.TABLE_11.get(name, {}).get("mean", math.nan),
+                     1.0 - numbers["fail"], numbers["time"], numbers["time_std"])
+              for name, numbers in thesis_numbers.TABLE_9.items()}
+    figure, axes = plt.subplots(2, 2, figsize=(13, 10))
+    for row, (points, who, scale) in enumerate(((ours, "sgkit", "linear"),
+                                                (thesis, "thesis", "log"))):
+        for column, (x, xlabel) in enumerate(((0, "plan length (mean over solved problems)"),
+                                              (1, "task completion rate"))):
+            ax = axes[row, column]
+            named = [(m, p) for m, p in points.items() if not math.isnan(p[x])]
+            for rank, (method, point) in enumerate(sorted(named, key=lambda item: item[1][2])):
+                ax.errorbar(point[x], point[2], yerr=point[3], fmt="o", capsize=3,
+                            label=method)
+                if who == "thesis":
+                    ax.annotate(method, (point[x], point[2]), fontsize=7,
+                                xytext=(6, 9 * (rank % 4) - 13), textcoords="offset points")
+            if who == "sgkit":                  # our points overlap: a legend reads better
+                ax.legend(fontsize=7, loc="upper left")
+            ax.set(xlabel=xlabel, ylabel="time per problem (s)", yscale=scale,
+                   title=f"{who}: time vs {xlabel.split(' (')[0]}")
+    figure.suptitle("Figure 20, Blocks suite b: planning with projective abstractions")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def times_plot(rows: pd.DataFrame, path: Path) -> None:
+    """Table 10 as a plot: time per test problem, one line per method (failures left out)."""
+    figure, axes = plt.subplots(figsize=(10, 5))
+    problems = list(dict.fromkeys(rows["problem"]))
+    for method, group in rows.groupby("method", sort=False):
+        solved = group[group.solved].set_index("problem")["time_s"]
+        xs = [i + 1 for i, p in enumerate(problems) if p in solved.index]
+        axes.plot(xs, [solved[problems[x - 1]] for x in xs], marker="o", label=method)
+    sizes = rows.drop_duplicates("problem").set_index("problem")["objects_total"]
+    axes.set_xticks(range(1, len(problems) + 1),
+                    [f"T{i + 1}\n{sizes[p]} blocks" for i, p in enumerate(problems)])
+    axes.set(xlabel="test problem", ylabel="time (s, inference + planning)",
+             yscale="log", title="Time per test problem (solved runs)")
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+
+
+def labels_section(path: Path, models: dict[str, TrainedModel]) -> str:
+    """How the labellers compared on the training problems, and what that did to GAT-Regr."""
+    same = same_weights(models["gat-blocks-b"], models["gat-regr-blocks-b"])
+    weights = ("The GAT and GAT-Regr checkpoints have **identical weights**: same labels, "
+               "same config, same seed." if same else
+               "The GAT and GAT-Regr checkpoints have different weights.")
+    if not path.is_file():
+        return f"No labels file: run with `--train` to label the training problems. {weights}\n"
+    frame = pd.read_csv(path)
+    same_sets = int(frame["identical"].sum())
+    full = int(frame["regression_on_full_problem"].sum())
+    sizes = {m: frame[m].fillna("").str.split().map(len) for m in
+             ("sufficient", "regression", "plan")}
+    return (f"Training problems labelled: {len(frame)}. The three labellers gave the same "
+            f"positive set on **{same_sets} of {len(frame)}**. Mean positives: "
+            + ", ".join(f"{m} {s.mean():.2f}" for m, s in sizes.items())
+            + f" (goal objects {frame['goal_objects'].mean():.2f}, blocks "
+            f"{frame['blocks'].mean():.2f}). The regression finished on the full problem for "
+            f"{full} of {len(frame)}; the others fell back to the problem restricted to a "
+            "plan's objects, where the labels are a subset of the plan labels by construction. "
+            f"Sets per problem: `results/{NAME}-labels.csv`. {weights}\n"
+            + (WHY_IDENTICAL if same_sets == len(frame) else ""))
+
+
+def same_weights(first: TrainedModel, second: TrainedModel) -> bool:
+    a, b = first.network.state_dict(), second.network.state_dict()
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+def totals(frame: pd.DataFrame, title: str) -> str:
+    """A per-problem frame summed over the test problems, one row per model."""
+    summed = frame.drop(columns="problem").groupby("model", sort=False).sum()
+    summed.index.name = title
+    return markdown(summed.astype(int))
+
+
+def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
+           relations: pd.DataFrame, models: dict[str, TrainedModel],
+           training: list[dict], loads: tuple[tuple[float, ...], ...],
+           out: Path, seconds: float) -> str:
+    repeats = 1 if args.quick else args.repeats
+    command = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
+    first, measuring, end = (" ".join(f"{x:.2f}" for x in load) for load in loads)
+    table = table9(rows)
+    parts = [
+        f"# Blocks suite b: PLOI, GAT, GAT-Regr, GAT-Spatial (thesis Tables 9-11, Figure 20)",
+        "",
+        f"Command: `python benchmarks/{command}`  ",
+        f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {platform.node()}, "
+        f"{os.cpu_count()} CPUs, Python {platform.python_version()}; load average "
+        f"{first} at start, {measuring} when measuring began, {end} at end; measuring "
+        f"took {seconds:.0f} s.  ",
+        f"Problems: `blocks_suite(\"b\")`, {len(set(rows.problem))} test problems of "
+        f"{rows.objects_total.min()}-{rows.objects_total.max()} blocks; timeout "
+        f"{args.timeout:g} s per method and problem, each run {repeats} time(s), "
+        "the run of median time counting; incremental planners gamma "
+        f"{args.gamma:g}, one-shot threshold {args.threshold:g}. Time is wall-clock around "
+        "inference and every planning attempt; every plan is validated on the full problem.",
+        "",
+        "Thesis numbers are the thesis's own (Fast Downward, other hardware, other problems "
+        "of the same sizes): compare shapes, not seconds. The thesis's FD column includes "
+        "FD's translator; our plain planner is sgkit's (lazy greedy best-first, h_FF).",
+        "",
+        "## Table 9: model comparison",
+        "",
+        "Time is the mean (and population std) over all test problems, a failure counting "
+        "the time it took; plan length is over solved problems.",
+        "",
+        markdown(table),
+        "",
+        "## Table 10: time per test problem (s)",
+        "",
+        "Mean and std over solved problems only, as in the thesis.",
+        "",
+        per_problem(rows, "time_s", thesis_numbers.TABLE_10, 3),
+        "",
+        "## Table 11: plan length per test problem",
+        "",
+        per_problem(rows, "plan_length", thesis_numbers.TABLE_11, 1),
+        "",
+        "## Figure 20",
+        "",
+        f"![Figure 20](figures/{NAME}-figure20.png)",
+        "",
+        f"![times](figures/{NAME}-times.png)",
+        "",
+        "## Targets (issue 5)",
+        "",
+        targets(table),
+        "",
+        "## What the models predict",
+        "",
+        f"What the one-shot planner keeps (objects scoring at least {args.threshold:g}, and "
+        "the goal's) against the objects a plan on the full problem acts on; *exact* counts "
+        "the problems where the two sets are equal.",
+        "",
+        totals(objects, "model (sums over the test problems)"),
+        "",
+        "## The GAT's relation head",
+        "",
+        "Relations kept at the model's relation threshold (0.5). *goal*: the goal's binary "
+        "facts; *needed*: init facts between two objects a plan on the full problem acts on; "
+        "*other*: every other kept relation. The head is trained with a relation positive when "
+        "both its objects are positive.",
+        "",
+        totals(relations, "model (sums over the test problems)"),
+        "",
+        "## Labels",
+        "",
+        labels_section(out / "results" / f"{NAME}-labels.csv", models),
+    ]
+    if training:
+        lines = [f"| {t['checkpoint']} | {t['labels']} | {t['label_s']:.1f} | "
+                 f"{t['train_s']:.1f} | {t['epochs']} | {t['load']:.2f} |" for t in training]
+        parts += ["## Training (this run)", "",
+                  "| checkpoint | labels | labelling (s) | training (s) | epochs | load |",
+                  "|---|---|---|---|---|---|", *lines, "",
+                  "Labelling time is shared by the checkpoints with the same labels."]
+    return "\n".join(parts) + "\n"
+
+
+def targets(table: pd.DataFrame) -> str:
+    """Issue 5's targets for this suite, met or not, and PLOI's speed-ups in this run."""
+    lines = []
+    if {"PLOI", "plain planner", "random"} <= set(table.index):
+        ploi = table.loc["PLOI", "time mean (s)"]
+        lines.append(f"- Mean time per problem: PLOI is "
+                     f"{table.loc['plain planner', 'time mean (s)'] / ploi:.1f}x faster than the "
+                     f"plain planner and {table.loc['random', 'time mean (s)'] / ploi:.1f}x "
+                     "faster than random guidance (no target on this suite).")
+    if "GAT-Regr (one-shot)" in table.index:
+        line = table.loc["GAT-Regr (one-shot)"]
+        lines.append(f"- GAT-Regr one-shot solves {int(line['solved'])}/"
+                     f"{int(line['problems'])} (target: at least 8/10).")
+    for method in INCREMENTAL:
+        if method in table.index:
+            line = table.loc[method]
+            lines.append(f"- {method} solves {int(line['solved'])}/{int(line['problems'])} "
+                         "with the incremental planner (target: all).")
+    return "\n".join(lines)
+
+
+# --- main -----------------------------------------------------------------------------------
+
+def parse(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--train", action="store_true",
+                        help="label the training problems and (re)make the checkpoints first")
+    parser.add_argument("--quick", action="store_true",
+                        help="smoke test: 2 test problems (and 6 training problems, 5 epochs)")
+    parser.add_argument("--models", type=Path, default=None,
+                        help="folder of the checkpoints, read or written by --train "
+                             "(default data/models/)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="folder for the .md, figures/ and results/ (default benchmarks/, "
+                             "or benchmarks/out/quick/ with --quick)")
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
+    parser.add_argument("--gamma", type=float, default=0.9, help="incremental decay")
+    parser.add_argument("--threshold", type=float, default=0.5, help="one-shot threshold")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="runs per method and problem; the median-time run counts")
+    parser.add_argument("--regression-timeout", type=float, default=10.0,
+                        help="seconds for each regression labelling (--train)")
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse(argv)
+    first_load = os.getloadavg()
+    data = suite(args.quick)
+    if args.quick and args.train and args.models is None:
+        sys.exit(f"{NAME}: --quick --train would overwrite the shipped checkpoints with "
+                 "5-epoch ones; give them a folder with --models DIR")
+    args.models = args.models or ROOT / "data" / "models"
+    if args.out is None:        # a quick run must not overwrite the committed results
+        args.out = ROOT / "benchmarks" / ("out/quick" if args.quick else "")
+    for folder in (args.out / "figures", args.out / "results"):
+        folder.mkdir(parents=True, exist_ok=True)
+    training = (train_all(data, args.models, args.out, args.quick, args.regression_timeout)
+                if args.train else [])
+    models = load_models(args.models)
+    start_load, start = os.getloadavg(), time.perf_counter()
+    repeats = 1 if args.quick else args.repeats
+    rows = measure(methods(models, args.gamma, args.threshold), data, args.timeout, repeats)
+    objects, relations = predictions(models, data, args.threshold)
+    seconds = time.perf_counter() - start
+    loads = (first_load, start_load, os.getloadavg())
+    rows.insert(2, "blocks", rows["objects_total"])
+    rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
+    figure20(rows, args.out / "figures" / f"{NAME}-figure20.png")
+    times_plot(rows, args.out / "figures" / f"{NAME}-times.png")
+    text = report(args, rows, objects, relations, models, training, loads, args.out, seconds)
+    (args.out / f"{NAME}.md").write_text(text)
+    print(markdown(table9(rows)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
