@@ -40,12 +40,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import platform
 import shlex
 import sys
 import time
 from dataclasses import dataclass, replace
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -53,15 +53,21 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
+from sgkit.bench import reports
+from sgkit.bench.reports import cell
+from sgkit.bench.runner import machine
 from sgkit.learning import experiments, labels, thesis_numbers
 from sgkit.learning.graphs import goal_atoms
 from sgkit.learning.guidance import knn_scorer, random_scorer
 from sgkit.learning.suites import Suite, blocks_suite
-from sgkit.learning.training import TrainConfig, TrainedModel, train
+from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train
 from sgkit.pddl import Domain, Problem
 from sgkit.pddl.model import goal_objects
+from sgkit.viz.plots import figure_20, save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
+# Tables of this report: the index's name heads its column, numbers to 3 places.
+markdown = partial(reports.markdown, digits=3, corner=None)
 NAME = "learning_blocks_gat"
 SEED = 0
 
@@ -84,17 +90,6 @@ CHECKPOINTS = (
 )
 GAT_MODELS = ("gat-blocks-b", "gat-regr-blocks-b", "gat-spatial-blocks-b")
 
-# Our rows, in the thesis's order, each with the thesis's column name (Tables 9-11).
-THESIS_NAMES = {
-    "plain planner": "FD",
-    "random": "RAND",
-    "K-NN": "K-NN",
-    "PLOI": "PLOI",
-    "PLOI one-shot": "PLOI 1-SHOT",
-    "GAT": "GAT",
-    "GAT-Regr (one-shot)": "GAT-REGR",
-    "GAT-Spatial": "GAT-SPATIAL",
-}
 BASELINES = ("plain planner", "random", "K-NN")
 INCREMENTAL = ("random", "K-NN", "PLOI", "GAT", "GAT-Spatial", "GAT-Regr (incremental)")
 
@@ -306,37 +301,21 @@ def goal_relations(problem: Problem) -> set[tuple[str, str, str]]:
 
 # --- the report -----------------------------------------------------------------------------
 
-def fmt(value, digits: int = 3) -> str:
-    """A table cell: floats to ``digits`` places, a missing number as "-"."""
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "-"
-    return f"{value:.{digits}f}" if isinstance(value, float) else str(value)
-
-
-def markdown(frame: pd.DataFrame) -> str:
-    """A DataFrame as a Markdown table (its index as the first column)."""
-    header = [frame.index.name or ""] + [str(c) for c in frame.columns]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for index, row in frame.astype(object).iterrows():
-        lines.append("| " + " | ".join([str(index)] + [fmt(v) for v in row]) + " |")
-    return "\n".join(lines)
-
-
 def table9(rows: pd.DataFrame) -> pd.DataFrame:
     """Our summary, with the thesis's time, time std and failure rate beside."""
     ours = experiments.summary(rows)
     ours.index.name = "method"
-    thesis = thesis_numbers.TABLE_9
+    thesis, names = thesis_numbers.TABLE_9, thesis_numbers.THESIS_NAMES
     for column, key in (("time (thesis)", "time"), ("time std (thesis)", "time_std"),
                         ("failure rate (thesis)", "fail")):
-        ours[column] = [thesis.get(THESIS_NAMES.get(m, ""), {}).get(key, math.nan)
+        ours[column] = [thesis.get(names.get(m, ""), {}).get(key, math.nan)
                         for m in ours.index]
     return ours
 
 
 def per_problem(rows: pd.DataFrame, column: str, thesis: dict[str, dict[str, float]],
                 digits: int) -> str:
-    """Tables 10 and 11: one column per test problem, failures as "-", then mean and std
+    """Tables 10 and 11: one column per test problem, failures as "–", then mean and std
     over the solved problems (as the thesis computes them); the thesis's rows below."""
     problems = list(dict.fromkeys(rows["problem"]))
     short = [f"T{i + 1}" for i in range(len(problems))]
@@ -346,51 +325,17 @@ def per_problem(rows: pd.DataFrame, column: str, thesis: dict[str, dict[str, flo
         if method in BASELINES:             # the thesis's Tables 10-11 show models only
             continue
         values = [group[(group.problem == p) & group.solved][column] for p in problems]
-        cells = [fmt(float(v.iloc[0]), digits) if len(v) else "-" for v in values]
+        cells = [cell(float(v.iloc[0]), digits) if len(v) else cell(None) for v in values]
         solved = group[group.solved][column].astype(float)
         lines.append(f"| {method} | " + " | ".join(cells)
-                     + f" | {fmt(solved.mean(), digits)} | {fmt(solved.std(ddof=0), digits)} |")
+                     + f" | {cell(solved.mean(), digits)} | {cell(solved.std(ddof=0), digits)} |")
     for name, numbers in thesis.items():
-        cells = [fmt(numbers.get(t), digits) for t in short]
+        cells = [cell(numbers.get(t), digits) for t in short]
         lines.append(f"| {name} (thesis) | " + " | ".join(cells)
-                     + f" | {fmt(numbers.get('mean'), digits)} | "
-                     f"{fmt(numbers.get('std'), digits)} |")
+                     + f" | {cell(numbers.get('mean'), digits)} | "
+                     f"{cell(numbers.get('std'), digits)} |")
     names = ", ".join(f"T{i + 1} = {p}" for i, p in enumerate(problems))
     return "\n".join(lines) + f"\n\nOur problems: {names}."
-
-
-def figure20(rows: pd.DataFrame, path: Path) -> None:
-    """Thesis Figure 20: time per problem against plan length (left) and against task
-    completion (right), one point per method, error bars one standard deviation of the
-    time; ours above, the thesis's (Tables 9 and 11) below. Points are named (methods
-    that keep the same objects find the same plans and fall on one spot: ours get a legend)."""
-    table = experiments.summary(rows)
-    ours = {m: (line["plan length"], 1.0 - line["failure rate"], line["time mean (s)"],
-                line["time std (s)"]) for m, line in table.iterrows()}
-    thesis = {name: (thesis_numbers.TABLE_11.get(name, {}).get("mean", math.nan),
-                     1.0 - numbers["fail"], numbers["time"], numbers["time_std"])
-              for name, numbers in thesis_numbers.TABLE_9.items()}
-    figure, axes = plt.subplots(2, 2, figsize=(13, 10))
-    for row, (points, who, scale) in enumerate(((ours, "sgkit", "linear"),
-                                                (thesis, "thesis", "log"))):
-        for column, (x, xlabel) in enumerate(((0, "plan length (mean over solved problems)"),
-                                              (1, "task completion rate"))):
-            ax = axes[row, column]
-            named = [(m, p) for m, p in points.items() if not math.isnan(p[x])]
-            for rank, (method, point) in enumerate(sorted(named, key=lambda item: item[1][2])):
-                ax.errorbar(point[x], point[2], yerr=point[3], fmt="o", capsize=3,
-                            label=method)
-                if who == "thesis":
-                    ax.annotate(method, (point[x], point[2]), fontsize=7,
-                                xytext=(6, 9 * (rank % 4) - 13), textcoords="offset points")
-            if who == "sgkit":                  # our points overlap: a legend reads better
-                ax.legend(fontsize=7, loc="upper left")
-            ax.set(xlabel=xlabel, ylabel="time per problem (s)", yscale=scale,
-                   title=f"{who}: time vs {xlabel.split(' (')[0]}")
-    figure.suptitle("Figure 20, Blocks suite b: planning with projective abstractions")
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
 
 
 def times_plot(rows: pd.DataFrame, path: Path) -> None:
@@ -407,9 +352,7 @@ def times_plot(rows: pd.DataFrame, path: Path) -> None:
     axes.set(xlabel="test problem", ylabel="time (s, inference + planning)",
              yscale="log", title="Time per test problem (solved runs)")
     axes.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
+    save_figure(figure, path)
 
 
 def labels_section(path: Path, models: dict[str, TrainedModel]) -> str:
@@ -460,8 +403,8 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
         f"# Blocks suite b: PLOI, GAT, GAT-Regr, GAT-Spatial (thesis Tables 9-11, Figure 20)",
         "",
         f"Command: `python benchmarks/{command}`  ",
-        f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {platform.node()}, "
-        f"{os.cpu_count()} CPUs, Python {platform.python_version()}; load average "
+        f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {machine()}; "
+        "load average "
         f"{first} at start, {measuring} when measuring began, {end} at end; measuring "
         f"took {seconds:.0f} s.  ",
         f"Problems: `blocks_suite(\"b\")`, {len(set(rows.problem))} test problems of "
@@ -585,7 +528,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.quick and args.train and args.models is None:
         sys.exit(f"{NAME}: --quick --train would overwrite the shipped checkpoints with "
                  "5-epoch ones; give them a folder with --models DIR")
-    args.models = args.models or ROOT / "data" / "models"
+    args.models = args.models or MODELS_DIR
     if args.out is None:        # a quick run must not overwrite the committed results
         args.out = ROOT / "benchmarks" / ("out/quick" if args.quick else "")
     for folder in (args.out / "figures", args.out / "results"):
@@ -601,7 +544,7 @@ def main(argv: list[str] | None = None) -> int:
     loads = (first_load, start_load, os.getloadavg())
     rows.insert(2, "blocks", rows["objects_total"])
     rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
-    figure20(rows, args.out / "figures" / f"{NAME}-figure20.png")
+    save_figure(figure_20(rows)[0].figure, args.out / "figures" / f"{NAME}-figure20.png", 110)
     times_plot(rows, args.out / "figures" / f"{NAME}-times.png")
     text = report(args, rows, objects, relations, models, training, loads, args.out, seconds)
     (args.out / f"{NAME}.md").write_text(text)

@@ -45,35 +45,39 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import shlex
 import sys
 import time
 from dataclasses import dataclass, replace
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")                       # files only, no display
-import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from sgkit.bench import reports  # noqa: E402
+from sgkit.bench.runner import machine  # noqa: E402
 from sgkit.domains.blocks import generate  # noqa: E402
 from sgkit.learning import experiments, thesis_numbers  # noqa: E402
 from sgkit.learning.guidance import Scorer, label_scorer, random_scorer  # noqa: E402
-from sgkit.learning.labels import plan_objects, sufficient_objects  # noqa: E402
+from sgkit.learning.labels import (THESIS_PROBLEM_SIZE, plan_objects,  # noqa: E402
+                                   sufficient_objects, top_share_target)
 from sgkit.learning.suites import Suite, blocks_suite  # noqa: E402
-from sgkit.learning.training import TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
 from sgkit.pddl import Domain, Problem  # noqa: E402
 from sgkit.pddl.model import goal_objects  # noqa: E402
+from sgkit.viz.plots import figure_19, save_figure, table_7_times  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
+# Tables of this report: the index's name heads its column, numbers to 3 places.
+markdown = partial(reports.markdown, digits=3, corner=None)
 NAME = "learning_blocks_large"
 SEED = 0
 GAMMA = 0.9
-THESIS_PROBLEM_SIZE = 135          # Figure 19's "135 total objects": what top-K is a share of
 KS = tuple(range(25, 136, 10))     # Figure 19's x axis
 QUICK_KS = (25, 55)
 QUICK_SEED = 5000                  # --quick's test problems share no seed with suite a's
@@ -99,14 +103,6 @@ CHECKPOINTS = (
 )
 
 
-def label_target(problem: Problem, top: int | None) -> int | None:
-    """Where the greedy search stops: ``top`` of every 135 objects, never below the goal's."""
-    if top is None:
-        return None
-    share = round(len(problem.objects) * top / THESIS_PROBLEM_SIZE)
-    return max(len(goal_objects(problem.goal)), share)
-
-
 def suite(quick: bool) -> Suite:
     """Suite a; ``--quick`` has 8 of its training problems and 2 test problems of 40 and
     45 blocks (seeded), small enough that random guidance takes a second, not ten."""
@@ -126,7 +122,7 @@ def train_checkpoint(data: Suite, checkpoint: Checkpoint, config: TrainConfig) -
     start, load = time.perf_counter(), os.getloadavg()[0]
     examples = [(data.domain, problem,
                  sufficient_objects(data.domain, problem, seed=SEED,
-                                    target=label_target(problem, checkpoint.top)))
+                                    target=top_share_target(problem, checkpoint.top)))
                 for problem in tqdm(data.train, desc=f"labels {checkpoint.name}", leave=False)]
     labelled = time.perf_counter()
     model = train(examples, config, progress=False)
@@ -218,23 +214,6 @@ def measure(data: Suite, models: dict[str, TrainedModel], ks: tuple[int, ...],
 
 # --- the report -------------------------------------------------------------------------------
 
-def fmt(value, digits: int = 3) -> str:
-    if value is None or (isinstance(value, float) and value != value):
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.{digits}f}"
-    return str(value)
-
-
-def markdown(frame: pd.DataFrame) -> str:
-    """A DataFrame as a Markdown table, its index as the first column."""
-    header = [frame.index.name or ""] + [str(c) for c in frame.columns]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for index, row in frame.astype(object).iterrows():      # ints stay ints
-        lines.append("| " + " | ".join([str(index)] + [fmt(v) for v in row]) + " |")
-    return "\n".join(lines)
-
-
 def per_problem(rows: pd.DataFrame, methods: list[str], thesis: dict[str, dict[str, float]],
                 thesis_columns: list[str]) -> pd.DataFrame:
     """Time per problem of ``methods``, problems by size, the thesis's rows beside by rank
@@ -287,48 +266,6 @@ def where_time_goes(rows: pd.DataFrame) -> pd.DataFrame:
     table["ms per evaluation"] = 1000 * grouped["search_s"].sum() / grouped["evaluated"].sum()
     table.index.name = "method"
     return table
-
-
-def figure19(rows: pd.DataFrame, path: Path) -> pd.DataFrame:
-    """Success rate against K, GNN and random, with the thesis's shape noted; the table."""
-    topk = rows[rows["experiment"] == "figure19"].copy()
-    topk["scorer"] = topk["method"].str.split(" ", n=1).str[1]
-    rates = topk.pivot_table(index="k", columns="scorer", values="solved", aggfunc="mean")
-    figure, axes = plt.subplots(figsize=(6, 4))
-    for scorer, style in (("GNN", "o-"), ("random", "s--")):
-        if scorer in rates:
-            axes.plot(rates.index, rates[scorer], style, label=f"{scorer} (sgkit)")
-    axes.set_xlabel("K, objects kept (goal objects included)")
-    axes.set_ylabel("success rate")
-    axes.set_ylim(-0.05, 1.05)
-    axes.set_title("Top-K objects on Blocks, 110-155 blocks (thesis Figure 19)")
-    axes.legend()
-    axes.grid(alpha=0.3)
-    figure.tight_layout()
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
-    rates.index.name = "K"
-    return rates
-
-
-def times_plot(rows: pd.DataFrame, path: Path) -> None:
-    """Table 7 as a plot: time per problem of each method, log scale."""
-    table7 = rows[rows["experiment"] == "table7"]
-    figure, axes = plt.subplots(figsize=(7, 4))
-    problems = table7.groupby("problem")["objects_total"].first().sort_values(kind="stable")
-    for method, style in (("plain", "s"), ("random", "^"), ("PLOI", "o")):   # no lines:
-        # two problems may have the same size
-        times = table7[table7["method"] == method].set_index("problem")["time_s"]
-        axes.plot(problems.values, times.reindex(problems.index).values, style, label=method)
-    axes.set_yscale("log")
-    axes.set_xlabel("objects in the problem")
-    axes.set_ylabel("time per problem (s)")
-    axes.set_title("Blocks, 110-155 blocks (thesis Table 7)")
-    axes.legend()
-    axes.grid(alpha=0.3, which="both")
-    figure.tight_layout()
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
 
 
 def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
@@ -406,16 +343,16 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
     table8_rows = rows[rows["experiment"] == "table8"]
     summary7, summary8 = with_cpu(table7_rows), with_cpu(table8_rows)
     checks, ratios = targets(summary7)
-    rates = figure19(rows, out / "figures" / f"{NAME}-figure19.png")
-    times_plot(rows, out / "figures" / f"{NAME}-table7.png")
+    rates = experiments.top_k_success(rows)
+    save_figure(figure_19(rows).figure, out / "figures" / f"{NAME}-figure19.png")
+    save_figure(table_7_times(table7_rows).figure, out / "figures" / f"{NAME}-table7.png")
     top8 = [c.row for c in CHECKPOINTS if c.top is not None]
     command = "python benchmarks/learning_blocks_large.py " + shlex.join(args.argv)
     return "\n\n".join([
         "# PLOI on large Blocks problems: thesis Table 7, Figure 19, Table 8",
         f"Command: `{command.strip()}`  \n"
         f"Date: {datetime.now():%Y-%m-%d %H:%M}  \n"
-        f"Machine: {platform.machine()}, {os.cpu_count()} CPUs, Python "
-        f"{platform.python_version()}, torch on one thread  \n"
+        f"Machine: {machine()}, torch on one thread  \n"
         f"Load average (1, 5, 15 min) at start: {', '.join(f'{x:.2f}' for x in loads[0])}; "
         f"at end: {', '.join(f'{x:.2f}' for x in loads[1])}  \n"
         f"Whole run: {elapsed:.0f} s. Time limit per method and problem: "
@@ -474,7 +411,7 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                         help="seconds per method and problem (default 60)")
     parser.add_argument("--repeat", type=int, default=None,
                         help="runs of Tables 7 and 8, the median kept (default 3; --quick: 1)")
-    parser.add_argument("--models", type=Path, default=ROOT / "data" / "models",
+    parser.add_argument("--models", type=Path, default=MODELS_DIR,
                         help="where the checkpoints are read (and written by --train)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks",
                         help="folder for the .md, figures/ and results/")

@@ -38,13 +38,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import random
 import shlex
 import sys
 import time
 from dataclasses import dataclass
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 
 import matplotlib
@@ -54,20 +54,25 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from sgkit.bench import reports  # noqa: E402
+from sgkit.bench.runner import machine  # noqa: E402
 from sgkit.domains import house, sgplan  # noqa: E402
 from sgkit.domains.house.tasks import house_name, house_seed, shared_house, targets  # noqa: E402
 from sgkit.learning import experiments  # noqa: E402
 from sgkit.learning.guidance import knn_scorer, pruning_scorer, random_scorer  # noqa: E402
 from sgkit.learning.labels import plan_objects  # noqa: E402
-from sgkit.learning.training import TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
 from sgkit.pddl import Domain, Problem  # noqa: E402
 from sgkit.pddl.model import goal_objects  # noqa: E402
 from sgkit.planner import solve  # noqa: E402
 from sgkit.scenegraph.prune import prune  # noqa: E402
 from sgkit.validate import validate_plan  # noqa: E402
+from sgkit.viz.plots import save_figure  # noqa: E402
 
 NAME = "learning_scenes"
 ROOT = Path(__file__).resolve().parent.parent
+# Tables of this report: the index's name heads its column, numbers to 3 places.
+markdown = partial(reports.markdown, digits=3, corner=None)
 SEED = 0
 CONFIG = TrainConfig(model="gnn", hidden=32, steps=3, epochs=200, patience=20, seed=SEED)
 CHECKPOINTS = {"house": "ploi-house.pt", "sgplan": "ploi-sgplan.pt"}
@@ -186,21 +191,6 @@ def measure(scenes: Scenes, model: TrainedModel, gamma: float, timeout: float) -
 
 # --- the report -----------------------------------------------------------------------------
 
-def fmt(value, digits: int = 3) -> str:
-    if isinstance(value, float):
-        return "-" if value != value else f"{value:.{digits}f}"
-    return str(value)
-
-
-def markdown(frame: pd.DataFrame) -> str:
-    """A DataFrame as a Markdown table (its index as the first column)."""
-    header = [frame.index.name or ""] + [str(c) for c in frame.columns]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for index, row in frame.astype(object).iterrows():
-        lines.append("| " + " | ".join([str(index)] + [fmt(v) for v in row]) + " |")
-    return "\n".join(lines)
-
-
 def tables(rows: pd.DataFrame) -> list[str]:
     """Per suite and task type: the thesis's columns (:func:`experiments.summary`)."""
     parts = []
@@ -269,9 +259,7 @@ def times_figure(rows: pd.DataFrame, path: Path) -> None:
         axis.set_title(f"{suite}\n{kind}", fontsize=9)
         axis.set_ylabel("time per task (s)")
         axis.tick_params(axis="x", rotation=60, labelsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_figure(figure, path, dpi=110)
 
 
 def objects_figure(rows: pd.DataFrame, path: Path) -> None:
@@ -284,9 +272,7 @@ def objects_figure(rows: pd.DataFrame, path: Path) -> None:
     axis.set_xlabel("objects in the last problem planned on")
     axis.set_ylabel("time (s)")
     axis.legend(fontsize=7)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_figure(figure, path, dpi=110)
 
 
 def report(args: argparse.Namespace, rows: pd.DataFrame, training: list[dict],
@@ -297,8 +283,8 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, training: list[dict],
         "# Learning to plan on scene graphs: SGPlan test-unseen and houses (issue 5)",
         "",
         f"Command: `python benchmarks/{command}`  ",
-        f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {platform.node()}, "
-        f"{os.cpu_count()} CPUs, Python {platform.python_version()}; load average "
+        f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {machine()}; "
+        "load average "
         f"{start[0]:.2f} {start[1]:.2f} {start[2]:.2f} at start, "
         f"{end[0]:.2f} {end[1]:.2f} {end[2]:.2f} at end; measuring took {seconds:.0f} s.  ",
         f"Timeout {args.timeout:g} s per method and task; incremental and hierarchical "
@@ -362,7 +348,7 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                         help="label the training tasks and (re)make both checkpoints first")
     parser.add_argument("--quick", action="store_true",
                         help="smoke test: 2 SGPlan tasks, 1 small house task, 10 s timeout")
-    parser.add_argument("--models", type=Path, default=ROOT / "data" / "models",
+    parser.add_argument("--models", type=Path, default=MODELS_DIR,
                         help="folder of the checkpoints (read, or written by --train)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks",
                         help="folder for the .md, figures/ and results/")

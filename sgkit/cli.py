@@ -29,7 +29,8 @@ SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "astar", "wastar", "ucs", "bfs", "ehc", "
                   "hc", "regression"]
 HEURISTIC_CHOICES = ["ff", "add", "max", "goalcount", "cea", "lmcount", "blind"]
 GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn"]        # sgkit.learning.guidance.GUIDANCE
-MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical"]   # ...planners.MODES
+MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
+                "agenda"]
 EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 

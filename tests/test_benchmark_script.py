@@ -8,7 +8,6 @@ collects were validated. They do not assert speeds: speed is what the benchmark 
 from __future__ import annotations
 
 import csv
-import importlib.util
 import math
 import subprocess
 import sys
@@ -23,15 +22,6 @@ COLUMNS = ["group", "planner", "median time", "solved", "ground operators", "pre
            "search (median)", "evaluations/s", "mean plan length", "not solved"]
 RATIO_COLUMNS = ["group", "pyperplan / sgkit", "fd-ff / sgkit", "fd-lama-first / sgkit",
                  "pyperplan / sgkit-gbfs"]
-
-
-def load_script():
-    """The script as a module (registered first: its dataclasses look themselves up)."""
-    spec = importlib.util.spec_from_file_location("planner_speed", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 def markdown_tables(page: str) -> list[list[list[str]]]:
@@ -89,15 +79,16 @@ def test_the_header_names_machine_and_command(quick_run):
     assert "benchmarks/planner_speed.py --quick --timeout 10" in page
 
 
-def test_missing_test_data_exits_with_setup_hint(tmp_path, monkeypatch, capsys):
-    script = load_script()
+def test_missing_test_data_exits_with_setup_hint(tmp_path, monkeypatch, capsys,
+                                                 benchmark_script):
+    script = benchmark_script("planner_speed")
     monkeypatch.setattr(script, "PDDLGYM", tmp_path / "missing")
     assert script.main(["--quick", "--out", str(tmp_path / "out")]) == script.EXIT_SETUP
     assert "run `make venv`" in capsys.readouterr().err
 
 
-def test_ratios_turn_timeouts_into_bounds():
-    ratio = load_script().ratio
+def test_ratios_turn_timeouts_into_bounds(benchmark_script):
+    ratio = benchmark_script("planner_speed").ratio
     assert ratio(3.0, 1.5, 60, 60) == "2.0x"
     assert ratio(math.inf, 2.0, 30, 60) == "> 15.0x"
     assert ratio(3.0, math.inf, 60, 60) == "< 0.05x"

@@ -12,6 +12,7 @@ import pytest
 
 from sgkit.cli import main
 from sgkit.domains.blocks import blocks_domain, generate
+from sgkit.learning.planners import agenda
 from sgkit.pddl.writer import write_domain, write_problem
 
 DATA = Path(__file__).resolve().parent.parent / "sgkit" / "data" / "blocks"
@@ -233,6 +234,22 @@ def test_guided_plan_reports_the_objects_it_used(capsys, tmp_path):
     plan = tmp_path / "plan.txt"
     plan.write_text("\n".join(result["plan"]))
     assert run(capsys, "validate", DOMAIN, str(problem), str(plan))[0] == 0
+
+
+def test_agenda_mode_plans_for_the_goal_facts_one_by_one(capsys, tmp_path):
+    problem = generate(40, 6, seed=3)
+    facts = agenda(problem.goal)
+    path = tmp_path / "forty.pddl"
+    path.write_text(write_problem(problem))
+    code, out, _ = run(capsys, "plan", DOMAIN, str(path), "--guidance", "knn",
+                       "--mode", "agenda", "--json")
+    result = json.loads(out)
+    assert code == 0 and result["solved"] and len(facts) > 1
+    assert result["iterations"] >= len(facts)        # at least one attempt per goal fact
+    assert 0 < result["objects_used"] < result["objects_total"] == 40
+    plan = tmp_path / "plan.txt"
+    plan.write_text("\n".join(result["plan"]))
+    assert run(capsys, "validate", DOMAIN, str(path), str(plan))[0] == 0
 
 
 def test_guided_plan_with_a_corrupt_checkpoint_is_exit_2(capsys, tmp_path):

@@ -10,33 +10,19 @@ Nothing here is timed: speed is what the benchmark reports.
 from __future__ import annotations
 
 import csv
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
 
 from sgkit.learning import experiments
 from sgkit.learning.suites import blocks_suite
-from sgkit.learning.training import TrainedModel
+from sgkit.learning.training import MODELS_DIR, TrainedModel, shipped_model
 
-ROOT = Path(__file__).resolve().parent.parent
-SCRIPT = ROOT / "benchmarks" / "learning_blocks_gat.py"
-MODELS = ROOT / "data" / "models"
 NAME = "learning_blocks_gat"
 METHODS = ["plain planner", "random", "K-NN", "PLOI", "PLOI one-shot", "GAT",
            "GAT-Regr (one-shot)", "GAT-Spatial", "GAT-Regr (incremental)"]
 CSV_COLUMNS = ["method", "problem", "blocks", "objects_total", "solved", "time_s",
                "inference_s", "plan_length", "objects_used", "iterations"]
-
-
-def load_script():
-    """The script as a module (registered first: its dataclasses look themselves up)."""
-    spec = importlib.util.spec_from_file_location(NAME, SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 def table_rows(page: str, heading: str) -> list[str]:
@@ -66,16 +52,17 @@ def check_outputs(out: Path, problems: int, must_solve: list[str]) -> None:
     assert all(row["solved"] == "True" for row in rows if row["method"] in must_solve)
 
 
-@pytest.mark.skipif(not (MODELS / "gat-blocks-b.pt").is_file(), reason="no shipped models")
-def test_quick_run_with_the_shipped_models_writes_every_table(tmp_path):
-    assert load_script().main(["--quick", "--out", str(tmp_path)]) == 0
+@pytest.mark.skipif(not (MODELS_DIR / "gat-blocks-b.pt").is_file(),
+                    reason="no shipped models")
+def test_quick_run_with_the_shipped_models_writes_every_table(tmp_path, benchmark_script):
+    assert benchmark_script(NAME).main(["--quick", "--out", str(tmp_path)]) == 0
     check_outputs(tmp_path, problems=2, must_solve=METHODS)     # one-shot ones included
 
 
 @pytest.mark.slow
-def test_quick_run_trains_its_own_models(tmp_path):
+def test_quick_run_trains_its_own_models(tmp_path, benchmark_script):
     models = tmp_path / "models"
-    assert load_script().main(["--quick", "--train", "--out", str(tmp_path),
+    assert benchmark_script(NAME).main(["--quick", "--train", "--out", str(tmp_path),
                                "--models", str(models)]) == 0
     # models trained for 5 epochs may well fail one-shot; with recourse they cannot fail
     check_outputs(tmp_path, problems=2, must_solve=[m for m in METHODS if "one-shot" not in m])
@@ -92,10 +79,10 @@ def suite_b():
 
 
 def shipped(name: str) -> TrainedModel:
-    path = MODELS / f"{name}.pt"
-    if not path.is_file():
-        pytest.skip(f"no shipped checkpoint {path.name}")
-    return TrainedModel.load(path)
+    try:
+        return TrainedModel.load(shipped_model(name))
+    except FileNotFoundError as missing:
+        pytest.skip(str(missing))
 
 
 @pytest.mark.parametrize("name", ["ploi-blocks-b", "gat-blocks-b", "gat-regr-blocks-b",
@@ -117,10 +104,10 @@ def test_shipped_gat_regr_one_shot_solves_at_least_8_of_10(suite_b):
     assert rows["solved"].sum() >= 8
 
 
-def test_shipped_gat_relation_head_keeps_the_goal_relations(suite_b):
+def test_shipped_gat_relation_head_keeps_the_goal_relations(suite_b, benchmark_script):
     model = shipped("gat-blocks-b")
     problem = suite_b.test[0]
     kept = model.important_relations(suite_b.domain, problem)
     everything = model.relation_scores(suite_b.domain, problem)
-    goal = {r for r in everything if r in load_script().goal_relations(problem)}
+    goal = {r for r in everything if r in benchmark_script(NAME).goal_relations(problem)}
     assert goal and goal <= kept < set(everything)

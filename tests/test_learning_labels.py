@@ -8,7 +8,7 @@ import pytest
 
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.learning.labels import (examples, objects_of, plan_objects, regression_objects,
-                                   solves_with, sufficient_objects)
+                                   solves_with, sufficient_objects, top_share_target)
 from sgkit.learning.suites import SUITES, blocks_suite, load_folder, pddlgym_suite
 from sgkit.grounding import ground
 from sgkit.pddl import And, Atom, Problem, TypedName
@@ -136,6 +136,14 @@ def test_sufficient_set_stops_at_the_target_size():
     kept = sufficient_objects(DOMAIN, problem, seed=0, target=target)
     assert len(kept) == target
     assert solves_with(DOMAIN, problem, kept)
+
+
+def test_top_share_target_keeps_the_thesis_share_and_the_goal():
+    problem = generate(27, 4, seed=1)                     # 27 objects, 3 in the goal
+    assert top_share_target(problem, None) is None        # not cut
+    assert top_share_target(problem, 100) == 20           # 27 * 100/135
+    assert top_share_target(problem, 50) == 10            # 27 * 50/135
+    assert top_share_target(problem, 5) == len(goal_objects(problem.goal))   # 1 < the goal
 
 
 def test_unsolvable_problem_has_no_sufficient_set():

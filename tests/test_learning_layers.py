@@ -10,15 +10,14 @@ from sgkit.learning.layers import (GATLayer, GCNLayer, MessagePassingLayer, RGCN
                                    ShallowEmbedding, Stack, aggregate, from_networkx,
                                    message_passing, normalized_adjacency, random_walks,
                                    train_node_classifier, undirected, walk_pairs)
+from sgkit.learning.training import one_torch_thread
 
 
 @pytest.fixture(autouse=True)
 def one_thread():
     """Tiny tensors: torch's thread pool only costs time on a busy machine."""
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(threads)
+    with one_torch_thread():
+        yield
 
 
 def path(n: int) -> torch.Tensor:

@@ -7,10 +7,7 @@ No test here times anything: speed is what the benchmark reports.
 from __future__ import annotations
 
 import csv
-import importlib.util
-import sys
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
@@ -18,28 +15,15 @@ from sgkit.domains import house, sgplan
 from sgkit.learning import experiments
 from sgkit.learning.guidance import knn_scorer, label_scorer, pruning_scorer
 from sgkit.learning.planners import agenda, goal_agenda, hierarchical, incremental
-from sgkit.learning.training import TrainedModel
+from sgkit.learning.training import TrainedModel, shipped_model
 from sgkit.pddl.model import And, Atom, Exists, Not, TypedName
 from sgkit.scenegraph.prune import relevant_objects
 from sgkit.validate import validate_plan
 
-ROOT = Path(__file__).resolve().parent.parent
-SCRIPT = ROOT / "benchmarks" / "learning_scenes.py"
-MODELS = ROOT / "data" / "models"
-
-
-def load_script():
-    """The script as a module (registered first: its dataclasses look themselves up)."""
-    spec = importlib.util.spec_from_file_location("learning_scenes", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
 
 @pytest.fixture(scope="module")
-def script():
-    return load_script()
+def script(benchmark_script):
+    return benchmark_script("learning_scenes")
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +42,7 @@ def assert_valid(domain, problem, result):
 
 def test_the_house_checkpoint_loads_and_guides_plans_on_unseen_houses(house_task):
     domain = house.house_domain()
-    model = TrainedModel.load(MODELS / "ploi-house.pt", domain)
+    model = TrainedModel.load(shipped_model("ploi-house"), domain)
     assert model.config.model == "gnn" and model.vocabulary.domain == "house"
     for planner in (incremental, hierarchical):
         result = planner(domain, house_task, model.scores(domain, house_task), timeout=60)
@@ -70,7 +54,7 @@ def test_the_house_checkpoint_loads_and_guides_plans_on_unseen_houses(house_task
 
 def test_the_sgplan_checkpoint_loads_and_solves_test_unseen_tasks():
     domain = sgplan.sgplan_domain()
-    model = TrainedModel.load(MODELS / "ploi-sgplan.pt", domain)
+    model = TrainedModel.load(shipped_model("ploi-sgplan"), domain)
     assert model.vocabulary.domain == "sgplan"
     for code in ("PaP", "PCoP"):
         problem = sgplan.task_problem(sgplan.make_spec(0, "test-unseen", code, 0))
@@ -80,7 +64,7 @@ def test_the_sgplan_checkpoint_loads_and_solves_test_unseen_tasks():
 
 def test_a_scene_checkpoint_refuses_the_other_domain():
     with pytest.raises(ValueError, match="does not match the vocabulary"):
-        TrainedModel.load(MODELS / "ploi-house.pt", sgplan.sgplan_domain())
+        TrainedModel.load(shipped_model("ploi-house"), sgplan.sgplan_domain())
 
 
 # --- the goal agenda ---------------------------------------------------------------------------

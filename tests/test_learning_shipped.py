@@ -10,33 +10,17 @@ object counts are asserted, never times: speed is what the benchmark reports.
 from __future__ import annotations
 
 import csv
-import importlib.util
-import sys
-from pathlib import Path
 
 import pytest
 
 from sgkit.learning.planners import incremental
 from sgkit.learning.suites import blocks_suite
-from sgkit.learning.training import TrainedModel
-
-ROOT = Path(__file__).resolve().parent.parent
-SCRIPT = ROOT / "benchmarks" / "learning_blocks_large.py"
-MODELS = ROOT / "data" / "models"
-
-
-def load_script():
-    """The benchmark script as a module (registered first: its dataclasses look it up)."""
-    spec = importlib.util.spec_from_file_location("learning_blocks_large", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+from sgkit.learning.training import TrainedModel, shipped_model
 
 
 @pytest.fixture(scope="module")
-def script():
-    return load_script()
+def script(benchmark_script):
+    return benchmark_script("learning_blocks_large")
 
 
 @pytest.fixture(scope="module")
@@ -53,14 +37,14 @@ def evaluate(model: TrainedModel, suite) -> list:
 
 def test_checkpoints_load_with_the_scripts_config(script, suite_a):
     for checkpoint in script.CHECKPOINTS:
-        model = TrainedModel.load(MODELS / f"{checkpoint.name}.pt", suite_a.domain)
+        model = TrainedModel.load(shipped_model(checkpoint.name), suite_a.domain)
         assert model.config == script.CONFIG, checkpoint.name
         assert model.config.model == "gnn"
         assert model.vocabulary.domain == suite_a.domain.name
 
 
 def test_shipped_ploi_solves_the_large_test_suite(suite_a):
-    model = TrainedModel.load(MODELS / "ploi-blocks-a.pt", suite_a.domain)
+    model = TrainedModel.load(shipped_model("ploi-blocks-a"), suite_a.domain)
     results = evaluate(model, suite_a)
     assert [r.solved for r in results] == [True] * 10
     for problem, result in zip(suite_a.test, results):
@@ -70,7 +54,7 @@ def test_shipped_ploi_solves_the_large_test_suite(suite_a):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["ploi-blocks-a-top50", "ploi-blocks-a-top100"])
 def test_table8_models_solve_the_large_test_suite(suite_a, name):
-    model = TrainedModel.load(MODELS / f"{name}.pt", suite_a.domain)
+    model = TrainedModel.load(shipped_model(name), suite_a.domain)
     assert [r.solved for r in evaluate(model, suite_a)] == [True] * 10
 
 
@@ -82,7 +66,7 @@ def test_retraining_reaches_the_shipped_quality(script, suite_a):
     borderline score across a threshold: the tolerance, 10% of the objects used (3-4 of
     the 30-40 kept), is about one pile more or less, while a worse model would keep dozens
     more or fail."""
-    shipped = TrainedModel.load(MODELS / "ploi-blocks-a.pt", suite_a.domain)
+    shipped = TrainedModel.load(shipped_model("ploi-blocks-a"), suite_a.domain)
     retrained, costs = script.train_checkpoint(suite_a, script.CHECKPOINTS[0], script.CONFIG)
     assert retrained.config == shipped.config
     before, after = evaluate(shipped, suite_a), evaluate(retrained, suite_a)
@@ -93,8 +77,8 @@ def test_retraining_reaches_the_shipped_quality(script, suite_a):
     assert costs["epochs"] == len(shipped.history)
 
 
-def test_quick_run_writes_its_report(tmp_path):
-    assert load_script().main(["--quick", "--repeat", "2", "--out", str(tmp_path)]) == 0
+def test_quick_run_writes_its_report(tmp_path, script):
+    assert script.main(["--quick", "--repeat", "2", "--out", str(tmp_path)]) == 0
     page = (tmp_path / "learning_blocks_large.md").read_text()
     for heading in ("## Table 7", "## Figure 19", "## Table 8", "(thesis)"):
         assert heading in page

@@ -312,3 +312,47 @@ def test_grouped_bars_aggregate_each_category_and_group():
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["sgkit", "fd"]
     with pytest.raises(ValueError, match="no column 'seconds'"):
         plots.grouped_bars(runs, "task", "planner", "seconds")
+
+
+def learning_rows() -> pd.DataFrame:
+    """Runs as sgkit.learning.experiments.run writes them: two problems, top-K and Table 7."""
+    rows = []
+    for problem, size in (("p1", 120), ("p2", 130)):
+        for k, gnn, rand in ((25, False, False), (55, True, False)):
+            for method, solved in ((f"top-{k} GNN", gnn), (f"top-{k} random", rand)):
+                rows.append({"method": method, "problem": problem, "objects_total": size,
+                             "solved": solved, "time_s": 0.5, "plan_length": 30.0,
+                             "objects_used": k})
+        for method, seconds in (("plain", 5.0), ("random", 20.0), ("PLOI", 0.4)):
+            rows.append({"method": method, "problem": problem, "objects_total": size,
+                         "solved": True, "time_s": seconds, "plan_length": 30.0,
+                         "objects_used": size})
+    return pd.DataFrame(rows)
+
+
+def test_figure_19_draws_a_success_rate_line_per_scorer_and_the_thesis_points():
+    ax = plots.figure_19(learning_rows())
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    assert list(lines["GNN (sgkit)"].get_xdata()) == [25, 55]
+    assert list(lines["GNN (sgkit)"].get_ydata()) == [0.0, 1.0]
+    assert list(lines["random (sgkit)"].get_ydata()) == [0.0, 0.0]
+    assert list(lines["GNN (thesis, text)"].get_xdata()) == [30, 50]
+
+
+def test_table_7_times_has_a_point_per_problem_and_method_on_a_log_axis():
+    rows = learning_rows()
+    ax = plots.table_7_times(rows[~rows["method"].str.startswith("top-")])
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    assert set(lines) == {"plain", "random", "PLOI"} and ax.get_yscale() == "log"
+    assert list(lines["PLOI"].get_xdata()) == [120, 130]
+    assert list(lines["random"].get_ydata()) == [20.0, 20.0]
+
+
+def test_figure_20_puts_our_methods_and_the_thesis_rows_side_by_side():
+    rows = learning_rows()
+    left, right = plots.figure_20(rows[~rows["method"].str.startswith("top-")])
+    legend = [text.get_text() for text in right.get_legend().get_texts()]
+    assert legend == ["plain", "random", "PLOI"]
+    names = {text.get_text() for text in right.texts}
+    assert {"FD", "PLOI", "GAT-REGR"} <= names       # thesis Table 9's rows, annotated
+    assert left.get_yscale() == right.get_yscale() == "log"

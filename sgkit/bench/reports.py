@@ -209,10 +209,15 @@ def cell(value: object, digits: int = 2) -> str:
     return str(value)
 
 
-def markdown(table: pd.DataFrame, digits: int = 2, corner: str = "") -> str:
-    """A DataFrame as a Markdown table; two-level columns become ``top sub`` headers."""
+def markdown(table: pd.DataFrame, digits: int = 2, corner: str | None = "") -> str:
+    """A DataFrame as a Markdown table; two-level columns become ``top sub`` headers.
+
+    ``corner`` heads the index column; None heads it with the index's name.
+    """
     headers = [" ".join(str(p) for p in c) if isinstance(c, tuple) else str(c)
                for c in table.columns]
+    if corner is None:
+        corner = str(table.index.name or "")
     lines = ["| " + " | ".join([corner] + headers) + " |",
              "|" + "---|" * (len(headers) + 1)]
     for index, *values in table.itertuples(name=None):   # keeps each column's type

@@ -138,3 +138,16 @@ def summary(rows: pd.DataFrame) -> pd.DataFrame:
         "plan length": grouped["plan_length"].mean(),
         "objects used": grouped["objects_used"].mean(),
     })
+
+
+def top_k_success(rows: pd.DataFrame) -> pd.DataFrame:
+    """Thesis Figure 19's numbers: per K (the index) and scorer (the columns), the share of
+    problems that one top-K attempt solved.
+
+    ``rows`` are :func:`run`'s, for methods named ``"top-<K> <scorer>"`` (as
+    ``benchmarks/learning_blocks_large.py`` names them); rows of other methods are ignored.
+    """
+    parts = rows["method"].str.extract(r"^top-(\d+) (.+)$")
+    topk = rows.assign(K=parts[0], scorer=parts[1]).dropna(subset=["K"])
+    return topk.astype({"K": int}).pivot_table(index="K", columns="scorer", values="solved",
+                                               aggfunc="mean")

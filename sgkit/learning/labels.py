@@ -7,7 +7,8 @@ three ways of choosing the positives, all here:
   1-5): start from every object and drop objects in random order for as long as the
   reduced problem stays solvable. What is left is sufficient, though rarely minimal, and
   it is conservative: it keeps whatever the planner happened to need. ``target`` stops the
-  search once the set is that small (the top-50 / top-100 supervision of thesis Table 8).
+  search once the set is that small (the top-50 / top-100 supervision of thesis Table 8,
+  whose size for a given problem :func:`top_share_target` says).
   The thesis's step 5 stops at the first object that cannot be dropped; here every object
   gets its try, which costs a planner call per needed object and leaves smaller sets.
 * :func:`regression_objects`, the thesis's GAT-Regr labels (3.2.3): the objects named
@@ -39,6 +40,7 @@ from ..search import Budget, regression_plan
 from ..validate import validate_plan
 
 Example = tuple[Domain, Problem, set[str]]
+THESIS_PROBLEM_SIZE = 135       # objects of the thesis's Figure 19 problems ("135 total objects")
 
 
 def solves_with(domain: Domain, problem: Problem, keep: set[str],
@@ -82,6 +84,23 @@ def sufficient_objects(domain: Domain, problem: Problem, seed: int = 0,
         else:
             index += 1                      # this object is needed: keep it
     return kept
+
+
+def top_share_target(problem: Problem, top: int | None,
+                     of: int = THESIS_PROBLEM_SIZE) -> int | None:
+    """The ``target`` of :func:`sufficient_objects` for thesis Table 8's "top ``top``"
+    supervision: ``top`` of every ``of`` objects of ``problem``, never fewer than the goal's
+    objects (which every set keeps); None (no cut) for ``top=None``.
+
+    Why a share and not ``top`` objects: the thesis's training problems had about a hundred
+    objects, ours (Blocks suite a) have 17-25, which a greedy search never cuts at 50 or 100.
+    The same *share* of a problem as top-K keeps of the thesis's 135-object problems
+    (Figure 19) makes the cut bite: top-100 stops at about 16 of 21 objects, top-50 at 8.
+    """
+    if top is None:
+        return None
+    share = round(len(problem.objects) * top / of)
+    return max(len(goal_objects(problem.goal)), share)
 
 
 def objects_of(task: Task, facts: Iterable[int]) -> set[str]:

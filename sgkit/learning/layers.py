@@ -43,6 +43,7 @@ from torch import nn
 from torch.nn import functional
 
 from .models import mean_incoming, softmax_incoming, sum_incoming
+from .training import one_torch_thread
 
 AGGREGATIONS = ("sum", "mean", "max")
 
@@ -349,16 +350,19 @@ def train_node_classifier(model: nn.Module, features: torch.Tensor,
 
     This is semi-supervised node classification (Kipf and Welling): the loss sees only the
     labelled nodes, but message passing carries what they teach to the rest of the graph.
-    (Seed torch before building the model to make a run reproducible.)
+    (Seed torch before building the model to make a run reproducible.) It runs on one
+    torch thread (:func:`~.training.one_torch_thread`): on graphs this small, torch's
+    default thread pool made it about 20x slower on a busy 2-core machine.
     """
     optimizer = torch.optim.Adam(model.parameters(), lr=lr)
     losses = []
     model.train()
-    for _ in range(epochs):
-        optimizer.zero_grad()
-        loss = functional.cross_entropy(model(features, *graph)[train], labels[train])
-        loss.backward()
-        optimizer.step()
-        losses.append(loss.item())
+    with one_torch_thread():
+        for _ in range(epochs):
+            optimizer.zero_grad()
+            loss = functional.cross_entropy(model(features, *graph)[train], labels[train])
+            loss.backward()
+            optimizer.step()
+            losses.append(loss.item())
     model.eval()
     return losses

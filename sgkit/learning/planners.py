@@ -52,7 +52,7 @@ from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
 
 Closure = Callable[[set[str]], set[str]]
-MODES = ("incremental", "one-shot", "top-k", "hierarchical")
+MODES = ("incremental", "one-shot", "top-k", "hierarchical", "agenda")
 
 
 @dataclass
@@ -389,19 +389,24 @@ def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str
                 scene: SceneGraph | None = None) -> GuidedResult:
     """Score with ``guidance`` (:func:`~.guidance.make_scorer`) and plan in ``mode``.
 
-    ``gamma`` is the incremental and hierarchical planners' decay and the one-shot planner's
-    threshold; ``k`` is top-k's count. ``timeout`` covers scoring and planning together.
+    ``gamma`` is the incremental, hierarchical and agenda planners' decay and the one-shot
+    planner's threshold; ``k`` is top-k's count. ``timeout`` covers scoring and planning
+    together. The agenda planner (:func:`goal_agenda`) is given the scorer itself, since
+    it scores each step's goal anew.
     """
     if mode not in MODES:
         raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(MODES)}")
     start = time.perf_counter()
     scorer = make_scorer(guidance, model_path, seed)
+    options = {"strategy": strategy, "heuristic": heuristic, "node_limit": node_limit}
+    if mode == "agenda":        # it records its own inference time, summed over the steps
+        result = goal_agenda(domain, problem, scorer, gamma, _left(timeout, start), **options)
+        result.total_time = time.perf_counter() - start
+        return result
     scored = time.perf_counter()
     scores = scorer(domain, problem)
     inference_time = time.perf_counter() - scored
-    remaining = None if timeout is None else max(0.0, timeout - (time.perf_counter() - start))
-    options = {"timeout": remaining, "strategy": strategy, "heuristic": heuristic,
-               "node_limit": node_limit}
+    options["timeout"] = _left(timeout, start)
     if mode == "incremental":
         result = incremental(domain, problem, scores, gamma, **options)
     elif mode == "one-shot":
@@ -413,3 +418,8 @@ def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str
     result.inference_time = inference_time
     result.total_time = time.perf_counter() - start
     return result
+
+
+def _left(timeout: float | None, start: float) -> float | None:
+    """What is left of ``timeout`` seconds counted from ``start`` (None: no limit)."""
+    return None if timeout is None else max(0.0, timeout - (time.perf_counter() - start))

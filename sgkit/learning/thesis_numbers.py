@@ -40,6 +40,11 @@ TABLE_8: dict[str, dict[str, float]] = {
                            "Trained with Top 50 Objects": 0.121},
 }
 
+# Thesis Figure 19 (4.2.1) is a plot without a table; its text gives two of the GNN's points:
+# one top-K attempt solves 50% of the problems with K = 30 objects and all of them from
+# K = 50 (K counts every object kept). Random sampling solves nothing under K = 100.
+FIGURE_19_GNN: dict[int, float] = {30: 0.5, 50: 1.0}
+
 # Thesis Table 9 (4.2.2), Blocks test of 15-55 blocks, transposed: method -> time (s),
 # time std (s), failure rate. The thesis's "FD" is Fast Downward on the full problem.
 TABLE_9: dict[str, dict[str, float]] = {
@@ -54,6 +59,19 @@ TABLE_9: dict[str, dict[str, float]] = {
     "GAT": {"time": 0.34, "time_std": 0.11, "fail": 0.00},
     "GAT-REGR": {"time": 0.21, "time_std": 0.01, "fail": 0.20},
     "GAT-SPATIAL": {"time": 0.32, "time_std": 0.12, "fail": 0.00},
+}
+
+# sgkit's method names for the rows of Tables 9-11 (as the experiment script and notebook 10
+# call them), in the thesis's order, each with the name the thesis gives the row.
+THESIS_NAMES: dict[str, str] = {
+    "plain planner": "FD",
+    "random": "RAND",
+    "K-NN": "K-NN",
+    "PLOI": "PLOI",
+    "PLOI one-shot": "PLOI 1-SHOT",
+    "GAT": "GAT",
+    "GAT-Regr (one-shot)": "GAT-REGR",
+    "GAT-Spatial": "GAT-SPATIAL",
 }
 
 # Thesis Table 10 (4.2.2): plan time (s) per test problem T1-T10, then mean and std over

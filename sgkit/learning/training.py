@@ -44,6 +44,9 @@ Relation = tuple[str, str, str]                       # (sender, receiver, predi
 Example = Union[tuple[Domain, Problem, set[str]],
                 tuple[Domain, Problem, set[str], set[Relation]]]
 CHECKPOINT_FORMAT = "sgkit-object-scorer-1"
+#: The checkpoints shipped with sgkit (``data/models/`` of the repository, with a README
+#: saying which script made each): what notebooks, tests and experiment scripts load.
+MODELS_DIR = Path(__file__).resolve().parents[2] / "data" / "models"
 
 
 @dataclass(frozen=True)
@@ -125,12 +128,14 @@ def _loss(network: nn.Module, batch: _Sample, config: TrainConfig) -> torch.Tens
 
 
 @contextmanager
-def _one_thread() -> Iterator[None]:
+def one_torch_thread() -> Iterator[None]:
     """Run torch on one thread, then give the caller back its setting.
 
     Object graphs are small (hundreds of rows), so each operation is too short to share:
     measured on this 2-core machine under load, a training step took 0.01 s on one thread
-    and 0.3-0.5 s on two, which spent their time waiting for each other.
+    and 0.3-0.5 s on two, which spent their time waiting for each other. So every torch
+    loop over small graphs runs inside it: training and inference here, and
+    :func:`sgkit.learning.layers.train_node_classifier`.
     """
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
@@ -149,7 +154,7 @@ def _reproducible(seed: int) -> Iterator[None]:
     deterministic = torch.are_deterministic_algorithms_enabled()
     torch.use_deterministic_algorithms(True)
     try:
-        with _one_thread(), torch.random.fork_rng(devices=[]):
+        with one_torch_thread(), torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
             yield
     finally:
@@ -179,7 +184,7 @@ class TrainedModel:
 
     def _logits(self, graph: ObjectGraph) -> tuple[torch.Tensor, torch.Tensor | None]:
         self.network.eval()
-        with torch.no_grad(), _one_thread():
+        with torch.no_grad(), one_torch_thread():
             output = self.network(graph)
         return output if self.config.model == "gat" else (output, None)
 
@@ -240,6 +245,19 @@ class TrainedModel:
         if domain is not None:
             vocabulary.check(domain)
         return model
+
+
+def shipped_model(name: str) -> Path:
+    """The path of the shipped checkpoint ``name`` (a file stem such as ``"ploi-blocks-a"``).
+
+    One place knows where the shipped models live, so notebooks (which run from
+    ``notebooks/``), tests and scripts (from anywhere) find the same files.
+    """
+    path = MODELS_DIR / f"{name}.pt"
+    if not path.is_file():
+        raise FileNotFoundError(f"no shipped checkpoint {path.name} in {MODELS_DIR} "
+                                "(see its README.md for the script that makes it)")
+    return path
 
 
 # --- Training -------------------------------------------------------------------------------

@@ -9,7 +9,8 @@ same way and none of them defines code another one needs:
 * ``scene3d``: :func:`draw_scene`, :func:`animate_plan`, :func:`static_html` and
   :func:`show_scene`, the scene in 3D with meshcat and the robot walking a plan;
 * ``plots``: :func:`expansions_chart`, :func:`plan_time_chart`, :func:`training_curves`
-  and :func:`grouped_bars`, the planning diagnostics.
+  and :func:`grouped_bars`, the planning diagnostics, and the learning experiments'
+  figures :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`.
 
 ``import sgkit.viz`` stays light: matplotlib and meshcat are imported only when one of
 their functions is first asked for.
@@ -26,7 +27,8 @@ _LAZY = {
     "draw_scene": "scene3d", "animate_plan": "scene3d", "static_html": "scene3d",
     "show_scene": "scene3d",
     "expansions_chart": "plots", "plan_time_chart": "plots", "training_curves": "plots",
-    "grouped_bars": "plots",
+    "grouped_bars": "plots", "table_7_times": "plots", "figure_19": "plots",
+    "figure_20": "plots", "save_figure": "plots",
 }
 
 __all__ = ["show_source", *_LAZY]

@@ -6,18 +6,28 @@ PLOI's incremental planning in 3.2), how a GNN's loss falls while it trains (4.2
 benchmark tables broken down by task type or planner (4.1). One function per kind of figure,
 each drawing into ``ax`` if given (so a notebook can put several side by side) or into a
 new figure, and returning the axes.
+
+The learning experiments' figures (thesis 4.2) are here too, drawn from the rows of
+:func:`sgkit.learning.experiments.run` so that a script and a notebook reading its results
+draw the same picture: :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`;
+:func:`save_figure` writes one to a file.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from ..learning import thesis_numbers
+from ..learning.experiments import summary, top_k_success
 from ..search.result import PlanResult
 
 if TYPE_CHECKING:
@@ -135,3 +145,92 @@ def grouped_bars(table: "pd.DataFrame", category: str, group: str, value: str,
     ax.set_ylabel(value if aggregate == "sum" else f"{value} ({aggregate})")
     ax.legend(title=group)
     return ax
+
+
+# --- the learning experiments (thesis 4.2) ----------------------------------------------------
+
+def table_7_times(rows: "pd.DataFrame", methods: Sequence[str] = ("plain", "random", "PLOI"),
+                  ax: Axes | None = None) -> Axes:
+    """Thesis Table 7 as a plot: each method's time on each problem against the problem's
+    objects, on a log scale (random guidance is tens of times slower than PLOI).
+
+    Points only, no lines: two problems may have the same number of objects.
+    """
+    ax = _axes(ax, (7.0, 4.0))
+    sizes = rows.groupby("problem")["objects_total"].first().sort_values(kind="stable")
+    for method, marker in zip(methods, "s^odv"):
+        times = rows[rows["method"] == method].set_index("problem")["time_s"]
+        ax.plot(sizes.to_numpy(), times.reindex(sizes.index).to_numpy(), marker, label=method)
+    ax.set_yscale("log")
+    ax.set_xlabel("objects in the problem")
+    ax.set_ylabel("time per problem (s)")
+    ax.set_title("Table 7: time per test problem")
+    ax.legend()
+    ax.grid(alpha=0.3, which="both")
+    return ax
+
+
+def figure_19(rows: "pd.DataFrame", ax: Axes | None = None) -> Axes:
+    """Thesis Figure 19: the success rate of one planning attempt with the top K objects,
+    against K, one line per scorer (:func:`~sgkit.learning.experiments.top_k_success`).
+
+    The thesis prints no numbers for this figure; the two its text gives for the GNN
+    (:data:`~sgkit.learning.thesis_numbers.FIGURE_19_GNN`) are drawn as black crosses.
+    """
+    ax = _axes(ax, (6.5, 4.0))
+    rates = top_k_success(rows)
+    for scorer, style in zip(rates.columns, ("o-", "s--", "^:", "d-.")):
+        ax.plot(rates.index, rates[scorer], style, label=f"{scorer} (sgkit)")
+    thesis = thesis_numbers.FIGURE_19_GNN
+    ax.plot(list(thesis), list(thesis.values()), "x", color="black", markersize=10,
+            label="GNN (thesis, text)")
+    ax.set_xlabel("K, objects kept (goal objects included)")
+    ax.set_ylabel("success rate")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_title("Figure 19: one attempt with the top K objects")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return ax
+
+
+def figure_20(rows: "pd.DataFrame", axes: Sequence[Axes] | None = None) -> Sequence[Axes]:
+    """Thesis Figure 20: every method as one point, its mean time per problem against its
+    mean plan length (left) and against its task completion rate (right), error bars one
+    standard deviation of the time; the thesis's methods (its Tables 9 and 11) as named
+    black crosses on the same axes. Returns the two axes (``axes`` if given).
+
+    Methods that keep the same objects find the same plans and fall on one spot, so ours
+    are told apart by a legend rather than by names.
+    """
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(12.0, 4.5))
+    left, right = axes
+    for method, line in summary(rows).iterrows():
+        for ax, x in ((left, line["plan length"]), (right, 1.0 - line["failure rate"])):
+            ax.errorbar(x, line["time mean (s)"], yerr=line["time std (s)"], fmt="o",
+                        capsize=3, label=method)
+    by_time = sorted(thesis_numbers.TABLE_9.items(), key=lambda item: item[1]["time"])
+    for rank, (name, numbers) in enumerate(by_time):
+        length = thesis_numbers.TABLE_11.get(name, {}).get("mean", math.nan)
+        for ax, x in ((left, length), (right, 1.0 - numbers["fail"])):
+            if not math.isnan(x):
+                ax.plot(x, numbers["time"], "kx")
+                ax.annotate(name, (x, numbers["time"]), fontsize=7,
+                            xytext=(5, 8 * (rank % 4) - 12), textcoords="offset points")
+    left.set(xlabel="plan length (mean over solved problems)", ylabel="time per problem (s)",
+             yscale="log", title="time vs plan length")
+    right.set(xlabel="task completion rate", ylabel="time per problem (s)", yscale="log",
+              xlim=(-0.05, 1.05), title="time vs task completion")
+    right.legend(fontsize=7, loc="lower left")
+    left.figure.suptitle("Figure 20: sgkit's methods (colours) and the thesis's (crosses)")
+    return axes
+
+
+def save_figure(figure: Figure, path: Path, dpi: int = 120) -> Path:
+    """Lay ``figure`` out, write it to ``path`` (making its folder) and close it: what an
+    experiment script does with each figure it draws."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.tight_layout()
+    figure.savefig(path, dpi=dpi)
+    plt.close(figure)
+    return path
