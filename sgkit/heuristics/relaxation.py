@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from itertools import chain
 
 import numpy as np
 
@@ -103,26 +104,31 @@ class RelaxedTask:
 
     The achievers go the other way, by fact: ``achievers`` lists pseudo-actions sorted by
     the fact they add (then by operator), and the achievers of fact f are
-    ``achievers[achiever_offsets[f]:achiever_offsets[f + 1]]``. ``achieved`` are the facts
-    with at least one achiever and ``achieved_starts`` where each one's run begins, the
-    segments ``np.minimum.reduceat`` takes the minimum over.
+    ``achievers[achiever_offsets[f]:achiever_offsets[f + 1]]``, also kept as the array
+    ``achievers_of[f]``. ``achieved`` are the facts with at least one achiever and
+    ``achieved_starts`` where each one's run begins, the segments ``np.minimum.reduceat``
+    takes the minimum over.
+
+    The relaxed plan, unlike the costs, is built one fact at a time, and visits only a few
+    dozen facts. For that walk each pseudo-action's preconditions are also kept as a tuple
+    (``pre_rows``) and its operator as a plain int (``operator_index``): a Python loop
+    reads these far faster than it can slice and index numpy arrays.
     """
 
     def __init__(self, task: Task) -> None:
         self.task = task
         self.n_facts = len(task.facts)
-        # The pseudo-actions as flat lists of plain ints (cheap to build for 45k operators).
-        operator_of, pre_counts, pre_facts, add_counts, add_facts = [], [], [], [], []
+        # The pseudo-actions as plain Python lists (cheap to build for 45k operators).
+        operator_of, pres, add_counts, add_facts = [], [], [], []
         for index, op in enumerate(task.operators):
             effects = [(op.pre, op.add)] + [(op.pre | e.pre, e.add) for e in op.conditional]
             for pre, add in effects:
                 if add:
                     operator_of.append(index)
-                    pre_counts.append(len(pre))
-                    pre_facts += pre
+                    pres.append(tuple(pre))
                     add_counts.append(len(add))
                     add_facts += add
-        counts = np.array(pre_counts, dtype=np.intp)
+        counts = np.array([len(pre) for pre in pres], dtype=np.intp)
         order = np.argsort(-counts, kind="stable")     # new number i = old number order[i]
         renumber = np.empty_like(order)
         renumber[order] = np.arange(len(order))
@@ -130,10 +136,12 @@ class RelaxedTask:
         self.operator_cost = np.array([op.cost for op in task.operators], dtype=np.float64)
         self.action_cost = self.operator_cost[self.operator_of]
         # Column j: the j-th precondition of the pseudo-actions with more than j of them.
-        pre_facts_array = np.array(pre_facts, dtype=np.intp)
+        pre_facts_array = np.fromiter(chain.from_iterable(pres), dtype=np.intp,
+                                      count=int(counts.sum()))
         first_pre = (np.cumsum(counts) - counts)[order]
         self.pre_columns = [pre_facts_array[first_pre[:np.count_nonzero(counts > j)] + j]
                             for j in range(int(counts.max(initial=0)))]
+        self.pre_rows = [pres[old] for old in order.tolist()]
 
         fact = np.array(add_facts, dtype=np.intp)
         action = renumber[np.repeat(np.arange(len(order)), add_counts)]
@@ -143,6 +151,8 @@ class RelaxedTask:
         self.achiever_offsets = np.concatenate(([0], np.cumsum(per_fact)))
         self.achieved = np.flatnonzero(per_fact)
         self.achieved_starts = self.achiever_offsets[self.achieved]
+        self.achievers_of = np.split(self.achievers, self.achiever_offsets[1:-1])
+        self.operator_index = self.operator_of.tolist()
         self.goal = np.array(sorted(task.goal), dtype=np.intp)
 
     @property
@@ -150,8 +160,12 @@ class RelaxedTask:
         return len(self.operator_of)
 
     def preconditions(self, action: int) -> list[int]:
-        """The preconditions of one pseudo-action: its row of the column table."""
-        return [int(column[action]) for column in self.pre_columns if action < len(column)]
+        """The preconditions of one pseudo-action, in the order of its column entries."""
+        return list(self.pre_rows[action])
+
+    def action_level(self, action: int, level: np.ndarray) -> int:
+        """The level of a pseudo-action: the highest level of its preconditions (0 if none)."""
+        return int(max(map(level.__getitem__, self.pre_rows[action]), default=0))
 
     def over_preconditions(self, fact_values: np.ndarray, combine: Combine) -> np.ndarray:
         """Each pseudo-action's sum (``np.add``) or max (``np.maximum``) of ``fact_values``
@@ -186,6 +200,23 @@ class RelaxedTask:
             cost[facts] = best[improved]
             level[facts] = round_
 
+    def best_supporter(self, fact: int, cost: np.ndarray, level: np.ndarray,
+                       action_cost: np.ndarray) -> tuple[int, int]:
+        """The achiever of ``fact`` that h_FF uses, and its level: of the achievers of least
+        h_add cost, the first (in operator order) of lowest level.
+
+        No cheapest achiever has a level below ``level[fact] - 1``: one that did would have
+        given the fact its final cost a round earlier. So when the first cheapest achiever
+        has that level, it is the answer, and only the rare other case compares them all.
+        """
+        achievers = self.achievers_of[fact]
+        first = int(achievers[action_cost[achievers].argmin()])
+        first_level = self.action_level(first, level)
+        if first_level < level[fact]:
+            return first, first_level
+        cheapest = achievers[action_cost[achievers] == cost[fact]].tolist()
+        return min(((a, self.action_level(a, level)) for a in cheapest), key=lambda p: p[1])
+
     def relaxed_plan(self, state: State) -> tuple[list[Operator], float]:
         """FF's relaxed plan from h_add best supporters, in a valid order, and its cost.
 
@@ -197,24 +228,19 @@ class RelaxedTask:
         cost, level, action_cost = self.fact_costs(state, np.add)
         if not np.isfinite(cost[self.goal]).all():
             return [], math.inf
-        action_level = self.over_preconditions(level, np.maximum)
-        chosen: set[int] = set()
+        steps: set[tuple[int, int]] = set()      # (level, operator index) of each supporter
         done: set[int] = set(state)
-        open_facts = [int(f) for f in self.goal]
+        open_facts = self.goal.tolist()
         while open_facts:
             fact = open_facts.pop()
             if fact in done:
                 continue
             done.add(fact)
-            achievers = self.achievers[self.achiever_offsets[fact]:self.achiever_offsets[fact + 1]]
-            cheapest = achievers[action_cost[achievers] == cost[fact]]
-            # Of the cheapest, the first of lowest level (further ties: the operator order).
-            supporter = int(cheapest[np.argmin(action_level[cheapest])])
-            chosen.add(supporter)
-            open_facts += self.preconditions(supporter)
-        steps = sorted({(int(action_level[a]), int(self.operator_of[a])) for a in chosen})
-        plan = [self.task.operators[index] for _, index in steps]
-        used = np.unique(self.operator_of[list(chosen)])
+            supporter, supporter_level = self.best_supporter(fact, cost, level, action_cost)
+            steps.add((supporter_level, self.operator_index[supporter]))
+            open_facts += self.pre_rows[supporter]
+        plan = [self.task.operators[index] for _, index in sorted(steps)]
+        used = sorted({index for _, index in steps})
         return plan, float(self.operator_cost[used].sum())
 
 
