@@ -584,7 +584,9 @@ def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--seeds", type=int, default=3, help="Blocks problems per size")
     parser.add_argument("--planners", default=",".join(PLANNERS),
                         help=f"comma-separated subset of {','.join(PLANNERS)}")
-    parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "out",
+    # Absolute: every planner runs in a fresh folder of its own, not in this one.
+    parser.add_argument("--out", type=lambda text: Path(text).resolve(),
+                        default=ROOT / "benchmarks" / "out",
                         help="work folder for the PDDL files and CSVs")
     parser.add_argument("--table", type=Path, default=None,
                         help="Markdown output (default benchmarks/planner_speed.md; with "
