@@ -50,6 +50,7 @@ from pathlib import Path
 from typing import Callable
 
 import sgkit
+from sgkit.bench.runner import machine as bench_machine
 from sgkit.domains import blocks, pddlgym
 from sgkit.errors import PDDLError
 from sgkit.pddl import Domain, Problem, write_domain, write_problem
@@ -485,13 +486,8 @@ def load_average() -> str:
 
 
 def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    cpuinfo = Path("/proc/cpuinfo")
-    if cpuinfo.is_file():
-        cpu = next((line.split(":", 1)[1].strip() for line in cpuinfo.read_text().splitlines()
-                    if line.startswith("model name")), cpu)
-    return (f"{os.cpu_count()} CPUs ({cpu}), Python {platform.python_version()}, "
-            f"{platform.system()} {platform.release()}")
+    """The harness's description of the machine, with the operating system."""
+    return f"{bench_machine()}, {platform.system()} {platform.release()}"
 
 
 def versions() -> str:

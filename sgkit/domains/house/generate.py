@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ...errors import PDDLError
 from ...pddl import write_problem
-from ..sgplan.generate import TaskCheck
+from ..sgplan.generate import TaskCheck, plan_check
 from .domain import domain_text, house_domain
 from .tasks import SPLITS, TASK_TYPES, TaskSpec, generate_tasks, task_house, task_problem
 
@@ -73,24 +73,7 @@ def read_index(folder: str | Path) -> list[dict[str, str]]:
 
 def check_task(spec: TaskSpec, timeout: float | None = 60.0) -> TaskCheck:
     """Plan the task with sgkit's default planner (lazy GBFS, h_FF) and validate the plan."""
-    from ...grounding import ground
-    from ...planner import solve_task
-    from ...validate import validate_plan
-
-    domain, problem = house_domain(), task_problem(spec)
-    start = time.perf_counter()
-    task = ground(domain, problem)
-    ground_time = time.perf_counter() - start
-    result = solve_task(task, timeout=timeout)
-    issues = []
-    if not result.solved:
-        issues.append(f"no plan found ({result.reason})")
-    else:
-        report = validate_plan(domain, problem, result.actions)
-        if not report.valid:
-            issues.append(f"the plan is invalid: {report.failure}")
-    return TaskCheck(spec.id, spec.task_type, tuple(issues), result.length,
-                     len(task.operators), ground_time, result.search_time)
+    return plan_check(spec.id, spec.task_type, house_domain(), task_problem(spec), [], timeout)
 
 
 def house_generate_command(out: Path, seed: int = 0, limit: int | None = None) -> int:

@@ -276,12 +276,19 @@ class TaskCheck:
 
 def check_task(spec: TaskSpec, timeout: float | None = 60.0) -> TaskCheck:
     """Plan the task with sgkit's default planner and validate the plan."""
+    domain, problem = sgplan_domain(), task_problem(spec)
+    return plan_check(spec.id, spec.task_type, domain, problem, well_posed(domain, problem),
+                      timeout)
+
+
+def plan_check(task_id: str, task_type: str, domain: Domain, problem: Problem,
+               issues: list[str], timeout: float | None) -> TaskCheck:
+    """Ground, plan with sgkit's default planner and validate: ``issues`` grows by what
+    went wrong. Shared by every task set built on scene graphs (SGPlan's, the houses')."""
     from ...grounding import ground
     from ...planner import solve_task
     from ...validate import validate_plan
 
-    domain, problem = sgplan_domain(), task_problem(spec)
-    issues = well_posed(domain, problem)
     start = time.perf_counter()
     task = ground(domain, problem)
     ground_time = time.perf_counter() - start
@@ -292,7 +299,7 @@ def check_task(spec: TaskSpec, timeout: float | None = 60.0) -> TaskCheck:
         report = validate_plan(domain, problem, result.actions)
         if not report.valid:
             issues.append(f"the plan is invalid: {report.failure}")
-    return TaskCheck(spec.id, spec.task_type, tuple(issues), result.length,
+    return TaskCheck(task_id, task_type, tuple(issues), result.length,
                      len(task.operators), ground_time, result.search_time)
 
 
