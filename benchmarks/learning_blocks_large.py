@@ -14,6 +14,9 @@ problems under the same time limit, every plan validated on the full problem
   *oracle* keeping just the objects of a plan found beforehand: PLOI's floor with this
   planner. Wall-clock time is the thesis's measure; CPU time is reported beside it,
   because the machine is shared and a neighbour's load stretches the first, not the second.
+  Three more rows (``--no-fd`` leaves them out) run Fast Downward (lazy greedy h_FF), the
+  planner of the thesis: on the full problem, and planning PLOI's and the oracle's reduced
+  problems (``solver=experiments.peer("fd-classic")``), FD's time counted end to end.
 * **Figure 19**: the success rate of one planning attempt with the top K objects, for K
   from 25 to 135, ranked by the GNN or at random. As in the thesis, K counts every object
   kept, the goal's 17-20 included, so K = 25 leaves room for only a handful of others.
@@ -82,6 +85,8 @@ KS = tuple(range(25, 136, 10))     # Figure 19's x axis
 QUICK_KS = (25, 55)
 QUICK_SEED = 5000                  # --quick's test problems share no seed with suite a's
 ORACLE = "oracle (plan objects)"   # beyond the thesis: the best any scorer could do
+PEER = "fd-classic"                # Fast Downward, lazy greedy h_FF: the thesis's planner
+FD_PLAIN, FD_PLOI, FD_ORACLE = "plain FD", "PLOI over FD", "oracle over FD"
 # hidden 64 and positive weight 0.8 put every object the test problems need above the
 # first threshold (0.9), so PLOI plans once; the defaults (32, 0.7) needed 2-4 attempts.
 CONFIG = TrainConfig(model="gnn", hidden=64, positive_weight=0.8, patience=60, seed=SEED)
@@ -188,15 +193,22 @@ def median_run(methods: dict[str, experiments.Method], data: Suite, timeout: flo
 
 
 def measure(data: Suite, models: dict[str, TrainedModel], ks: tuple[int, ...],
-            timeout: float, repeat: int) -> pd.DataFrame:
+            timeout: float, repeat: int, peers: bool = True) -> pd.DataFrame:
     """Every row of the three experiments: one per method x problem; Tables 7 and 8 are
-    the median of ``repeat`` runs (Figure 19's success rates need one)."""
-    ploi = models["ploi-blocks-a"].scores
+    the median of ``repeat`` runs (Figure 19's success rates need one). With ``peers``,
+    Table 7 also has Fast Downward's rows: plain, and planning PLOI's and the oracle's
+    reduced problems."""
+    ploi, oracle = models["ploi-blocks-a"].scores, oracle_scorer(data, timeout)
     table7 = {"plain": experiments.plain(),
               "random": experiments.guided(random_scorer(SEED), "incremental", gamma=GAMMA),
               "PLOI": experiments.guided(ploi, "incremental", gamma=GAMMA),
-              ORACLE: experiments.guided(oracle_scorer(data, timeout), "incremental",
-                                         gamma=GAMMA)}
+              ORACLE: experiments.guided(oracle, "incremental", gamma=GAMMA)}
+    if peers:
+        fd = experiments.peer(PEER)
+        table7 |= {FD_PLAIN: fd,
+                   FD_PLOI: experiments.guided(ploi, "incremental", gamma=GAMMA, solver=fd),
+                   FD_ORACLE: experiments.guided(oracle, "incremental", gamma=GAMMA,
+                                                 solver=fd)}
     table8 = {c.row: experiments.guided(models[c.name].scores, "incremental", gamma=GAMMA)
               for c in CHECKPOINTS if c.top is not None}
     figure19 = {f"top-{k} {name}": top_k_total(scorer, k) for k in ks
@@ -263,7 +275,9 @@ def where_time_goes(rows: pd.DataFrame) -> pd.DataFrame:
     })
     table["other (s)"] = (table["time (s)"] - table["inference (s)"] - table["grounding (s)"]
                           - table["search (s)"])
-    table["ms per evaluation"] = 1000 * grouped["search_s"].sum() / grouped["evaluated"].sum()
+    evaluated = grouped["evaluated"].sum()
+    table["ms per evaluation"] = (1000 * grouped["search_s"].sum() / evaluated).where(
+        evaluated > 0)                     # a peer's evaluations are not counted
     table.index.name = "method"
     return table
 
@@ -284,6 +298,14 @@ def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
         (">= 20x faster than random guidance", mean["random"] / mean["PLOI"] >= 20,
          f"{mean['random'] / mean['PLOI']:.1f}x (CPU time: {cpu['random'] / cpu['PLOI']:.1f}x)"),
     ]
+    if FD_PLAIN in mean.index:
+        checks.append(("beside the issue: >= 20x faster than plain FD, the thesis's "
+                       "baseline", mean[FD_PLAIN] / mean["PLOI"] >= 20,
+                       f"{mean[FD_PLAIN] / mean['PLOI']:.1f}x"))
+        checks.append(("beside the issue, FD on both sides: PLOI over FD >= 20x faster "
+                       "than plain FD",
+                       mean[FD_PLAIN] / mean[FD_PLOI] >= 20,
+                       f"{mean[FD_PLAIN] / mean[FD_PLOI]:.1f}x"))
     lines = ["| target (issue 5) | measured | met |", "|---|---|---|"]
     lines += [f"| {name} | {value} | {'yes' if ok else 'no'} |" for name, ok, value in checks]
     return "\n".join(lines), ratios
@@ -299,10 +321,13 @@ def findings(rows: pd.DataFrame) -> str:
     return (
         f"PLOI keeps {ploi['objects used']:.1f} objects on average in "
         f"{ploi['attempts']:.1f} attempts; a plan found beforehand on the full problem names "
-        f"{oracle['objects used']:.1f}. Planning on the oracle's reduced problem costs "
-        f"{oracle['CPU (s)']:.3f} s of CPU, so no scorer can make this planner more than "
-        f"{plain['CPU (s)'] / oracle['CPU (s)']:.1f}x faster than the plain planner "
-        f"({plain['CPU (s)']:.3f} s) on these problems. PLOI's searches evaluate "
+        f"{oracle['objects used']:.1f}. Planning on the oracle's reduced problems, with "
+        f"nothing superfluous kept, costs {oracle['CPU (s)']:.3f} s of CPU: "
+        f"{plain['CPU (s)'] / oracle['CPU (s)']:.1f}x less than the plain planner "
+        f"({plain['CPU (s)']:.3f} s); PLOI's reduced problems cost "
+        f"{plain['CPU (s)'] / ploi['CPU (s)']:.1f}x less. The gain is set by the objects a "
+        f"plan needs, not by the scorer. "
+        f"PLOI's searches evaluate "
         f"{ploi['evaluations']:.0f} states per problem, the plain planner's "
         f"{plain['evaluations']:.0f}: the search is no shorter, only each h_FF evaluation "
         f"is cheaper, {ploi['ms per evaluation']:.2f} ms against "
@@ -311,7 +336,23 @@ def findings(rows: pd.DataFrame) -> str:
         f"unstack operators: sgkit's h_FF is vectorised with numpy, and on small problems "
         f"its fixed cost per call dominates. Grounding shrinks by "
         f"{plain['grounding (s)'] / ploi['grounding (s)']:.0f}x, search by "
-        f"{plain['search (s)'] / ploi['search (s)']:.0f}x.")
+        f"{plain['search (s)'] / ploi['search (s)']:.0f}x." + fd_findings(table))
+
+
+def fd_findings(table: pd.DataFrame) -> str:
+    """The same bound for Fast Downward, from its three rows (none if FD did not run)."""
+    if FD_PLAIN not in table.index:
+        return ""
+    fd, fd_ploi, fd_oracle = (table.loc[name, "time (s)"]
+                              for name in (FD_PLAIN, FD_PLOI, FD_ORACLE))
+    return (
+        f" Fast Downward shows the same bound. Plain, it takes {fd:.3f} s per problem "
+        f"end to end (most of it in its translator), {fd / table.loc['PLOI', 'time (s)']:.1f}"
+        f"x PLOI's time with sgkit's planner. Planning PLOI's reduced problems instead, it "
+        f"takes {fd_ploi:.3f} s ({fd / fd_ploi:.1f}x faster than plain FD), and the oracle's "
+        f"{fd_oracle:.3f} s ({fd / fd_oracle:.1f}x): with the same planner on both sides, "
+        f"keeping the objects of a plan (about {(table.loc['plain', 'objects used'] / table.loc[ORACLE, 'objects used']) ** 2:.0f}"
+        f"x fewer operators) buys about that much, whichever the planner.")
 
 
 def thesis_ratio(row: str | None) -> float:
@@ -345,7 +386,10 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
     checks, ratios = targets(summary7)
     rates = experiments.top_k_success(rows)
     save_figure(figure_19(rows).figure, out / "figures" / f"{NAME}-figure19.png")
-    save_figure(table_7_times(table7_rows).figure, out / "figures" / f"{NAME}-table7.png")
+    plotted = [m for m in ("plain", "random", "PLOI", FD_PLAIN, FD_PLOI)
+               if m in set(table7_rows["method"])]
+    save_figure(table_7_times(table7_rows, plotted).figure,
+                out / "figures" / f"{NAME}-table7.png")
     top8 = [c.row for c in CHECKPOINTS if c.top is not None]
     command = "python benchmarks/learning_blocks_large.py " + shlex.join(args.argv)
     return "\n\n".join([
@@ -365,7 +409,7 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
         "attempt, validation on the full problem. The thesis's numbers are its own "
         "problems and hardware, set beside ours by rank of size: only their shape compares.",
         "## Table 7: plain planner, random guidance, PLOI (time per problem, s)",
-        markdown(per_problem(table7_rows, ["plain", "random", "PLOI", ORACLE],
+        markdown(per_problem(table7_rows, list(table7_rows["method"].unique()),
                              thesis_numbers.TABLE_7, ["Random Guidance", "PLOI"])),
         markdown(summary7),
         "Ratios of mean time per problem, in this run. The thesis's random / PLOI is "
@@ -411,6 +455,8 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                         help="seconds per method and problem (default 60)")
     parser.add_argument("--repeat", type=int, default=None,
                         help="runs of Tables 7 and 8, the median kept (default 3; --quick: 1)")
+    parser.add_argument("--no-fd", dest="fd", action="store_false",
+                        help="leave out Table 7's Fast Downward rows")
     parser.add_argument("--models", type=Path, default=MODELS_DIR,
                         help="where the checkpoints are read (and written by --train)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks",
@@ -435,7 +481,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{error} (run with --train to make it)", file=sys.stderr)
         return 2
     repeat = args.repeat or (1 if args.quick else 3)
-    rows = measure(data, models, QUICK_KS if args.quick else KS, args.timeout, repeat)
+    peers = args.fd and experiments.peer_missing(PEER) is None
+    if args.fd and not peers:
+        print(f"note: no Fast Downward rows: {experiments.peer_missing(PEER)}", file=sys.stderr)
+    rows = measure(data, models, QUICK_KS if args.quick else KS, args.timeout, repeat, peers)
     rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
     loads = (start_load, os.getloadavg())
     text = report(args, rows, args.out, loads, time.perf_counter() - start)

@@ -4,12 +4,15 @@ as modules."""
 from __future__ import annotations
 
 import importlib.util
+import random
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 
 import pytest
+
+from sgkit.pddl import Domain, Problem, parse_domain, parse_problem
 
 BENCHMARKS = Path(__file__).resolve().parent.parent / "benchmarks"
 EXTERNAL = Path(__file__).parent / "data" / "external"
@@ -46,3 +49,28 @@ def benchmark_script() -> Callable[[str], ModuleType]:
     """A loader of benchmark scripts: ``benchmark_script("learning_scenes")`` is
     ``benchmarks/learning_scenes.py`` as a freshly run module (for its functions and main)."""
     return load_benchmark
+
+
+KITCHEN = """(define (domain kitchen) (:requirements :typing :existential-preconditions)
+  (:types item receptacle - object egg apple - item fridge counter - receptacle)
+  (:predicates (in ?o - item ?r - receptacle) (cool ?o - item)))"""
+
+
+@pytest.fixture(scope="session")
+def kitchen() -> tuple[Domain, Callable[..., Problem]]:
+    """A toy domain with SGPlan-style existential goals, and a maker of its tasks: "some
+    ``wanted`` (egg or apple), cool, in some counter", items placed at random by ``seed``."""
+    domain = parse_domain(KITCHEN)
+
+    def task(eggs: int, apples: int, counters: int, wanted: str, seed: int) -> Problem:
+        rng = random.Random(seed)
+        items = [f"e{i}" for i in range(1, eggs + 1)] + [f"a{i}" for i in range(1, apples + 1)]
+        places = ["f1"] + [f"c{i}" for i in range(1, counters + 1)]
+        init = " ".join(f"(in {item} {rng.choice(places)})" for item in items)
+        return parse_problem(f"""(define (problem p{seed}) (:domain kitchen)
+          (:objects {" ".join(i for i in items if i[0] == "e")} - egg
+                    {" ".join(i for i in items if i[0] == "a")} - apple
+                    f1 - fridge {" ".join(places[1:])} - counter)
+          (:init {init})
+          (:goal (exists (?o - {wanted} ?r - counter) (and (cool ?o) (in ?o ?r)))))""", domain)
+    return domain, task

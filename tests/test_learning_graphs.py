@@ -131,6 +131,42 @@ def test_goal_atoms_skip_negations_and_variables(domain):
     assert goal_atoms(problem.goal) == [Atom("on", ("a", "b")), Atom("clear", ("b",))]
 
 
+def test_goal_variables_become_nodes_joined_to_their_candidates(kitchen):
+    domain, task = kitchen
+    problem = task(eggs=2, apples=1, counters=2, wanted="egg", seed=0)
+    plain = object_graph(domain, problem)
+    assert plain.objects == ["e1", "e2", "a1", "f1", "c1", "c2"]
+    assert [r[2] for r in plain.relations] == ["in"] * 3        # the init's: no goal in sight
+    vocabulary = Vocabulary.from_domain(domain, variables=True)
+    graph = object_graph(domain, problem, vocabulary=vocabulary)
+    assert graph.objects == ["e1", "e2", "a1", "f1", "c1", "c2", "?o", "?r"]
+    names = vocabulary.node_feature_names()
+    o, r = (features(graph, names, row) for row in graph.node_features[-2:])
+    assert (o["variable"], o["type:egg"], o["type:item"], o["goal:cool"]) == (1, 1, 1, 1)
+    assert (r["variable"], r["type:counter"], r["goal:cool"]) == (1, 1, 0)
+    assert features(graph, names, graph.node_features[0])["variable"] == 0
+    # The goal's atom over the two variables, then each variable to the objects of its type.
+    goal_edges = [rel for rel in graph.relations if "?o" in rel or "?r" in rel]
+    assert goal_edges == [("?o", "?r", "in"), ("?o", "e1", "goal:candidate"),
+                          ("?o", "e2", "goal:candidate"), ("?r", "c1", "goal:candidate"),
+                          ("?r", "c2", "goal:candidate")]
+    edge_names = vocabulary.edge_feature_names()
+    first = features(graph, edge_names, graph.edge_features[graph.relations.index(goal_edges[0])])
+    assert first["goal:in"] == 1 and first["goal:candidate"] == 0
+    assert Vocabulary.from_dict(vocabulary.to_dict()) == vocabulary
+    old = {k: v for k, v in vocabulary.to_dict().items() if k != "variables"}
+    assert Vocabulary.from_dict(old).variables is False          # checkpoints before this
+
+
+def test_goal_atoms_over_variables_only_when_asked(domain):
+    problem = parse_problem("""(define (problem p) (:domain blocks) (:objects a b - block)
+      (:init (ontable a) (ontable b) (clear a) (clear b) (handempty))
+      (:goal (exists (?x - block) (and (on ?x a) (clear b)))))""", domain)
+    assert goal_atoms(problem.goal) == [Atom("clear", ("b",))]
+    assert goal_atoms(problem.goal, frozenset({"?x"})) == [Atom("on", ("?x", "a")),
+                                                          Atom("clear", ("b",))]
+
+
 def test_vocabulary_check_names_the_unknown_names(domain, pddlgym_dir):
     vocabulary = Vocabulary.from_domain(domain)
     other, problem = load(pddlgym_dir / "blocks.pddl", pddlgym_dir / "blocks" / "problem1.pddl")

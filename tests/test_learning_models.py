@@ -196,6 +196,33 @@ def test_relation_scores_come_from_the_gat(gat, gnn, examples):
         gnn.relation_scores(domain, problem)
 
 
+def test_goal_variables_let_a_model_read_an_existential_goal(kitchen, tmp_path):
+    """SGPlan's goals name a type, not an object: "some egg, cool, in some counter". Which
+    items matter changes with the wanted type, so only a model that sees the goal variable
+    can rank the eggs above the apples in one task and below them in the next."""
+    domain, task = kitchen
+
+    def example(seed: int):
+        wanted = ("egg", "apple")[seed % 2]
+        problem = task(eggs=1 + seed % 3, apples=1 + seed // 3 % 3, counters=1 + seed % 2,
+                       wanted=wanted, seed=seed)
+        prefix = wanted[0]
+        return domain, problem, {o.name for o in problem.objects if o.name[0] == prefix
+                                 or o.name.startswith("c")}
+    examples = [example(seed) for seed in range(30)]
+    model = train(examples[:24], TrainConfig(seed=0, **FAST), progress=False)
+    assert model.vocabulary.variables
+    for domain, problem, labels in examples[24:]:
+        scores = model.scores(domain, problem)
+        assert set(scores) == {o.name for o in problem.objects}    # no variable is scored
+        items = [o.name for o in problem.objects if o.name[0] in "ea"]
+        wanted = [scores[i] for i in items if i in labels]
+        other = [scores[i] for i in items if i not in labels]
+        assert min(wanted) > max(other), problem.name
+    model.save(tmp_path / "kitchen.pt")
+    assert TrainedModel.load(tmp_path / "kitchen.pt").vocabulary.variables
+
+
 # --- Checkpoints ----------------------------------------------------------------------------
 
 @pytest.mark.parametrize("name", ["gnn", "gat"])

@@ -90,9 +90,13 @@ def test_quick_run_writes_its_report(tmp_path, script):
                    "inference_s", "plan_length", "objects_used", "iterations"):
         assert column in rows[0]
     methods = {row["method"] for row in rows}
-    assert {"plain", "random", "PLOI", "oracle (plan objects)", "top-25 GNN", "top-55 random",
-            "Trained with Top 100 Objects", "Trained with Top 50 Objects"} <= methods
-    assert len(rows) == 2 * (4 + 2 + 2 * 2)          # problems x (Table 7, Table 8, top-K)
+    assert {"plain", "random", "PLOI", "oracle (plan objects)", "plain FD", "PLOI over FD",
+            "oracle over FD", "top-25 GNN", "top-55 random", "Trained with Top 100 Objects",
+            "Trained with Top 50 Objects"} <= methods
+    assert len(rows) == 2 * (7 + 2 + 2 * 2)          # problems x (Table 7, Table 8, top-K)
+    fd = [row for row in rows if row["method"] in ("plain FD", "PLOI over FD")]
+    assert all(row["solved"] == "True" for row in fd)
+    assert "faster than plain FD" in page
     assert {row["repeats"] for row in rows if row["experiment"] != "figure19"} == {"2"}
     ploi = [row for row in rows if row["method"] == "PLOI"]
     assert all(row["solved"] == "True" for row in ploi)

@@ -48,6 +48,8 @@ from ..domains.pddlgym import load_domain
 from ..domains.sgplan import well_posed
 from ..errors import PDDLError
 from ..pddl import Domain, Problem, load_problem
+from ..pddl.writer import write_domain, write_problem
+from ..search.result import PlanResult
 from ..validate import parse_plan, validate_plan
 from .harm import sgplan_constraints
 from .planners import Answer, Finished, Planner
@@ -179,6 +181,47 @@ def record(run: Run, answer: Answer, wall: float) -> Record:
     if not report.valid:
         return fields | {"reason": "invalid", "failure": report.failure}
     return fields | {"solved": answer.reason == "solved"}
+
+
+# --- a peer on a problem in memory --------------------------------------------------------
+
+def solve_with_peer(planner: Planner, domain: Domain, problem: Problem,
+                    timeout: float | None = DEFAULT_TIMEOUT,
+                    memory_mb: int = DEFAULT_MEMORY_MB) -> PlanResult:
+    """Run ``planner`` on a parsed problem (a reduced one, say), isolated and limited as
+    :func:`run_one` runs it on files, and validate its plan on ``problem``.
+
+    The PDDL is written to a temporary folder. The result's ``search_time`` is the whole
+    run, the peer's parsing and translation included (as ``wall_time`` in the benchmark
+    store), and its plan comes back as text, in ``steps``. A plan the validator rejects is
+    ``"invalid"``, not solved.
+    """
+    if reason := planner.missing():
+        raise RuntimeError(f"{planner.name} cannot run here: {reason}")
+    with tempfile.TemporaryDirectory(prefix="sgkit-peer-") as name:
+        folder = Path(name)
+        (folder / "domain.pddl").write_text(write_domain(domain))
+        (folder / "problem.pddl").write_text(write_problem(problem))
+        files = planner.prepare(folder / "domain.pddl", folder / "problem.pddl", folder)
+        start = time.perf_counter()
+        limit = 3600.0 if timeout is None else timeout
+        done = execute(planner.command(*files), folder, limit, memory_mb)
+        wall = time.perf_counter() - start
+        answer = Answer("timeout") if done is None else planner.answer(done)
+    result = PlanResult(False, reason=answer.reason, search_time=wall,
+                        expanded=answer.expansions or 0)
+    if answer.plan is None:
+        return result
+    try:
+        steps = parse_plan(answer.plan, f"{planner.name}'s plan")
+    except PDDLError:
+        result.reason = "invalid"
+        return result
+    if not validate_plan(domain, problem, steps).valid:
+        result.reason = "invalid"
+        return result
+    result.solved, result.steps = answer.reason == "solved", steps
+    return result
 
 
 # --- many runs -------------------------------------------------------------------------------

@@ -14,19 +14,23 @@ as :mod:`sgkit.scenegraph.prune` writes it): the hand-written rival of a learned
 
 from __future__ import annotations
 
+import resource
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import pandas as pd
 from tqdm.auto import tqdm
 
+from ..bench.planners import planners
+from ..bench.runner import solve_with_peer
 from ..pddl import Domain, Problem
 from ..planner import solve
 from ..search.result import PlanResult
 from .guidance import Scorer, pruning_scorer
-from .planners import GuidedResult, goal_agenda, hierarchical, incremental, one_shot, top_k
+from .planners import (GuidedResult, Solver, goal_agenda, hierarchical, incremental, one_shot,
+                       top_k)
 
-Method = Callable[[Domain, Problem, float | None], PlanResult]
+Method = Solver    # a row of a table plans as a planner does: (domain, problem, timeout)
 
 
 def plain() -> Method:
@@ -34,11 +38,28 @@ def plain() -> Method:
     return lambda domain, problem, timeout: solve(domain, problem, timeout=timeout)
 
 
+def peer(name: str) -> Method:
+    """A peer planner of :mod:`sgkit.bench.planners` (``"fd-classic"``: Fast Downward, lazy
+    greedy h_FF, the thesis's plain planner) on the problem, end to end, its plan validated.
+
+    As a planner row it is the thesis's baseline; as ``guided(..., solver=peer(name))`` it
+    plans PLOI's reduced problems, the configuration the thesis measured.
+    """
+    planner = planners([name])[0]
+    return lambda domain, problem, timeout: solve_with_peer(planner, domain, problem, timeout)
+
+
+def peer_missing(name: str) -> str | None:
+    """Why the peer planner ``name`` cannot run on this machine (one line), or None."""
+    return planners([name])[0].missing()
+
+
 def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
     """Score the objects with ``scorer``, then plan with one of :mod:`.planners`' modes.
 
     ``options`` go to the planner: ``gamma`` (incremental, hierarchical), ``threshold``
-    (one-shot), ``k`` (top-k). The scorer's time is recorded as ``inference_time``.
+    (one-shot), ``k`` (top-k), ``solver`` (what plans the reduced problems: :func:`peer`).
+    The scorer's time is recorded as ``inference_time``.
     """
     planners = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k,
                 "hierarchical": hierarchical}
@@ -79,22 +100,29 @@ def run(methods: Mapping[str, Method], domain: Domain, problems: Sequence[Proble
     """One row per method x problem, the methods interleaved problem by problem so that
     a change in the machine's load touches all of them alike.
 
-    Besides wall-clock time (``time_s``, the thesis's measure) each row has the process's
-    CPU time (``cpu_s``): on a shared machine a busy neighbour stretches the first, hardly
-    the second, so the two together tell slowness from interference.
+    Besides wall-clock time (``time_s``, the thesis's measure) each row has the CPU time
+    (``cpu_s``) of this process and of the peer planners it ran: on a shared machine a busy
+    neighbour stretches the first, hardly the second, so the two together tell slowness
+    from interference.
     """
     rows = []
     bar = tqdm(total=len(methods) * len(problems), disable=not progress, desc="runs")
     for problem in problems:
         for name, method in methods.items():
-            start, cpu = time.perf_counter(), time.process_time()
+            start, cpu = time.perf_counter(), cpu_seconds()
             result = method(domain, problem, timeout)
             elapsed = time.perf_counter() - start
             rows.append(row(name, problem, result, elapsed))
-            rows[-1]["cpu_s"] = time.process_time() - cpu
+            rows[-1]["cpu_s"] = cpu_seconds() - cpu
             bar.update()
     bar.close()
     return pd.DataFrame(rows)
+
+
+def cpu_seconds() -> float:
+    """CPU time of this process and of its children that have ended (peer planners)."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
 
 
 def row(method: str, problem: Problem, result: PlanResult, elapsed: float) -> dict:

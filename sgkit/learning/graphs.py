@@ -19,8 +19,17 @@ binary fact an edge, so that a GNN can score objects by what the problem says ab
   (:func:`pile_positions`).
 
 Facts of arity three or more have no place in this graph (PLOI's graph has no hyperedges)
-and are left out; goals contribute their positive, object-only atoms (an existential goal's
-atoms over variables name no object).
+and are left out; goals contribute their positive atoms.
+
+* Goal variables (beyond the thesis, for SGPlan): an SGPlan goal is existential, "some egg,
+  cool, in some countertop", and its atoms name variables, not objects, so a graph of
+  objects alone shows the network no goal at all. With a vocabulary that has
+  ``variables`` set, each existentially quantified goal variable becomes a node of its own
+  (named as in the goal, ``?o``; a ``variable`` flag among its features, its declared type
+  one-hot, its unary goal facts), the goal's atoms over it become goal edges, and a
+  ``goal:candidate`` edge joins it to every object of its type: the objects that could
+  stand for it. The network then reads "an egg must be cooled" on every egg. Variable
+  nodes are never scored as objects (:func:`is_variable`).
 
 A :class:`Vocabulary` fixes the feature layout: the types and predicates of the domain a
 model was trained on. A model only makes sense on domains with those names, which
@@ -37,6 +46,7 @@ from ..pddl.model import (And, Atom, Domain, Exists, Forall, Formula, Problem, T
                           is_variable)
 
 INIT, GOAL = "init", "goal"
+VARIABLE, CANDIDATE = "variable", f"{GOAL}:candidate"
 
 
 # --- The vocabulary: which names the features are about ----------------------------------
@@ -54,15 +64,16 @@ class Vocabulary:
     nullary: tuple[str, ...]
     unary: tuple[str, ...]
     binary: tuple[str, ...]
+    variables: bool = False          # goal variables as nodes (see the module docstring)
 
     @classmethod
-    def from_domain(cls, domain: Domain) -> "Vocabulary":
+    def from_domain(cls, domain: Domain, variables: bool = False) -> "Vocabulary":
         by_arity: dict[int, list[str]] = {0: [], 1: [], 2: []}
         for predicate in domain.predicates:
             if predicate.arity in by_arity:
                 by_arity[predicate.arity].append(predicate.name)
         return cls(domain.name, tuple(sorted(domain.supertypes())),
-                   *(tuple(sorted(by_arity[arity])) for arity in (0, 1, 2)))
+                   *(tuple(sorted(by_arity[arity])) for arity in (0, 1, 2)), variables)
 
     def check(self, domain: Domain) -> None:
         """Raise ValueError when ``domain`` uses a type or predicate this vocabulary lacks.
@@ -87,20 +98,25 @@ class Vocabulary:
         names = [f"type:{t}" for t in self.types]
         names += [f"{INIT}:{p}" for p in self.unary] + [f"{GOAL}:{p}" for p in self.unary]
         names += [f"{INIT}:{p}" for p in self.nullary] + [f"{GOAL}:{p}" for p in self.nullary]
+        names += [VARIABLE] if self.variables else []
         return names + (["pile", "height"] if spatial else [])
 
     def edge_feature_names(self, spatial: bool = False) -> list[str]:
         names = [f"{INIT}:{p}" for p in self.binary] + [f"{GOAL}:{p}" for p in self.binary]
+        names += [CANDIDATE] if self.variables else []
         return names + (["distance"] if spatial else [])
 
     def to_dict(self) -> dict[str, object]:
-        return {"domain": self.domain, "types": list(self.types), "nullary": list(self.nullary),
-                "unary": list(self.unary), "binary": list(self.binary)}
+        names = {"domain": self.domain, "types": list(self.types),
+                 "nullary": list(self.nullary), "unary": list(self.unary),
+                 "binary": list(self.binary)}
+        return names | {"variables": True} if self.variables else names
 
     @classmethod
     def from_dict(cls, data: dict) -> "Vocabulary":
         return cls(str(data["domain"]), *(tuple(data[key]) for key in
-                                          ("types", "nullary", "unary", "binary")))
+                                          ("types", "nullary", "unary", "binary")),
+                   bool(data.get("variables", False)))     # older checkpoints: none
 
 
 # --- The graph ------------------------------------------------------------------------------
@@ -126,16 +142,27 @@ class ObjectGraph:
         return len(self.objects)
 
 
-def goal_atoms(formula: Formula) -> list[Atom]:
-    """The atoms a goal asks to be true, over objects only (conjunctions, quantifier bodies)."""
+def goal_atoms(formula: Formula, variables: frozenset[str] = frozenset()) -> list[Atom]:
+    """The atoms a goal asks to be true (in conjunctions and quantifier bodies) whose
+    arguments are objects or the given ``variables``."""
     if isinstance(formula, Atom):
-        ground = formula.predicate != "=" and not any(is_variable(a) for a in formula.args)
-        return [formula] if ground else []
+        drawn = formula.predicate != "=" and all(not is_variable(a) or a in variables
+                                                  for a in formula.args)
+        return [formula] if drawn else []
     if isinstance(formula, And):
-        return [atom for part in formula.parts for atom in goal_atoms(part)]
+        return [atom for part in formula.parts for atom in goal_atoms(part, variables)]
     if isinstance(formula, (Exists, Forall)):
-        return goal_atoms(formula.body)
+        return goal_atoms(formula.body, variables)
     return []                                        # negations, disjunctions: no facts to draw
+
+
+def goal_variables(formula: Formula) -> list[TypedName]:
+    """The existentially quantified variables of a goal, outside negations, in order."""
+    if isinstance(formula, Exists):
+        return list(formula.variables) + goal_variables(formula.body)
+    if isinstance(formula, And):
+        return [v for part in formula.parts for v in goal_variables(part)]
+    return []
 
 
 def object_graph(domain: Domain, problem: Problem, spatial: bool = False,
@@ -151,18 +178,25 @@ def object_graph(domain: Domain, problem: Problem, spatial: bool = False,
         vocabulary.check(domain)
     declared = {o.name for o in problem.objects}
     typed = list(problem.objects) + [c for c in domain.constants if c.name not in declared]
-    objects = [o.name for o in typed]
+    variables = list({v.name: v for v in goal_variables(problem.goal)}.values()
+                     if vocabulary.variables else [])
+    objects = [o.name for o in typed + variables]
     index = {name: i for i, name in enumerate(objects)}
     facts = {INIT: list(dict.fromkeys(problem.init)),
-             GOAL: list(dict.fromkeys(goal_atoms(problem.goal)))}
+             GOAL: list(dict.fromkeys(goal_atoms(problem.goal,
+                                                 frozenset(v.name for v in variables))))}
     edges = [(where, atom) for where in (INIT, GOAL) for atom in facts[where]
              if len(atom.args) == 2]
+    edges += [(CANDIDATE, Atom(CANDIDATE, (v, o))) for v, o in candidates(typed, variables, domain)]
 
-    nodes = _node_features(typed, index, facts, domain, vocabulary, spatial)
+    nodes = _node_features(typed + variables, index, facts, domain, vocabulary, spatial)
+    if variables:
+        nodes[len(typed):, vocabulary.node_feature_names(spatial).index(VARIABLE)] = 1.0
     edge_layout = {name: i for i, name in enumerate(vocabulary.edge_feature_names(spatial))}
     edge_features = torch.zeros(len(edges), len(edge_layout))
     for k, (where, atom) in enumerate(edges):
-        edge_features[k, edge_layout[f"{where}:{atom.predicate}"]] = 1.0
+        slot = CANDIDATE if where == CANDIDATE else f"{where}:{atom.predicate}"
+        edge_features[k, edge_layout[slot]] = 1.0
     edge_index = torch.tensor([[index[a.args[0]] for _, a in edges],
                                [index[a.args[1]] for _, a in edges]], dtype=torch.long)
     if spatial:
@@ -175,6 +209,16 @@ def object_graph(domain: Domain, problem: Problem, spatial: bool = False,
                 edge_features[k, edge_layout["distance"]] = distance
     relations = [(a.args[0], a.args[1], a.predicate) for _, a in edges]
     return ObjectGraph(objects, nodes, edge_index, edge_features, relations, vocabulary, spatial)
+
+
+def candidates(typed: list[TypedName], variables: list[TypedName],
+               domain: Domain) -> list[tuple[str, str]]:
+    """``(variable, object)`` for every object whose type (or a supertype) is the variable's:
+    the objects a goal variable could be bound to."""
+    supertypes = domain.supertypes()
+    kinds = {o.name: {a for t in o.types for a in supertypes.get(t, (t,))} for o in typed}
+    return [(v.name, o.name) for v in variables for o in typed
+            if kinds[o.name] & set(v.types)]
 
 
 def _node_features(typed: list[TypedName], index: dict[str, int], facts: dict[str, list[Atom]],

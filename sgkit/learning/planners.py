@@ -31,6 +31,11 @@ always kept; in a house, so are the doors on the way to every kept room
 (:func:`support_closure`, which reads the scene graph out of the init facts as
 :mod:`sgkit.scenegraph.prune` does).
 
+Reduced problems are planned by sgkit's planner (``strategy``, ``heuristic``), or by any
+``solver`` given to :func:`incremental`, :func:`one_shot` or :func:`top_k`: a function
+``(domain, problem, timeout) -> PlanResult`` such as a peer planner run through
+:func:`sgkit.bench.runner.solve_with_peer`. The thesis ran PLOI over Fast Downward.
+
 :func:`guided_plan` does everything from a guidance name, as ``sgkit plan --guidance``.
 """
 
@@ -52,6 +57,7 @@ from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
 
 Closure = Callable[[set[str]], set[str]]
+Solver = Callable[[Domain, Problem, float | None], PlanResult]   # (domain, problem, timeout)
 MODES = ("incremental", "one-shot", "top-k", "hierarchical", "agenda")
 
 
@@ -118,9 +124,11 @@ class _Attempts:
     """Plans on reduced problems, validates on the full one, and keeps the books."""
 
     def __init__(self, domain: Domain, problem: Problem, timeout: float | None,
-                 strategy: str, heuristic: str, node_limit: int | None) -> None:
+                 strategy: str, heuristic: str, node_limit: int | None,
+                 solver: Solver | None = None) -> None:
         self.domain, self.problem = domain, problem
-        self.options = {"strategy": strategy, "heuristic": heuristic, "node_limit": node_limit}
+        self.solver = solver or (lambda domain, reduced, left: solve(
+            domain, reduced, strategy, heuristic, timeout=left, node_limit=node_limit))
         self.deadline = None if timeout is None else time.perf_counter() + timeout
         self.result = GuidedResult(False, reason="failed", objects_total=len(problem.objects))
         self.tried: set[frozenset[str]] = set()
@@ -142,7 +150,7 @@ class _Attempts:
         self.tried.add(key)
         reduced = self.problem.restrict(keep, self.domain)
         remaining = None if self.deadline is None else self.deadline - time.perf_counter()
-        found = solve(self.domain, reduced, timeout=remaining, **self.options)
+        found = self.solver(self.domain, reduced, remaining)
         self._count(found, reduced, threshold)
         if not found.solved:
             complete = len(reduced.objects) == len(self.problem.objects)
@@ -153,7 +161,8 @@ class _Attempts:
             self.result.invalid_plans += 1
             self.result.reason = "failed"
             return False
-        self.result.solved, self.result.plan, self.result.reason = True, found.plan, "solved"
+        self.result.solved, self.result.reason = True, "solved"
+        self.result.plan, self.result.steps = found.plan, found.steps
         return True
 
     def _count(self, found: PlanResult, reduced: Problem, threshold: float) -> None:
@@ -200,11 +209,11 @@ def threshold_sets(scores: dict[str, float], gamma: float, candidates: Iterable[
 
 def incremental(domain: Domain, problem: Problem, scores: dict[str, float], gamma: float = 0.9,
                 timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-                heuristic: str = DEFAULT_HEURISTIC,
-                node_limit: int | None = None) -> GuidedResult:
+                heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
+                solver: Solver | None = None) -> GuidedResult:
     """PLOI: thresholds ``gamma ** k`` for k = 1, 2, ... until a plan valid on the full
     problem is found (or ``timeout`` seconds, over all attempts, run out)."""
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit, solver)
     closure = support_closure(domain, problem)
     for threshold, keep in threshold_sets(scores, gamma, [o.name for o in problem.objects],
                                           closure):
@@ -215,10 +224,11 @@ def incremental(domain: Domain, problem: Problem, scores: dict[str, float], gamm
 
 def one_shot(domain: Domain, problem: Problem, scores: dict[str, float], threshold: float = 0.5,
              timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-             heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None) -> GuidedResult:
+             heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
+             solver: Solver | None = None) -> GuidedResult:
     """One attempt with the objects scoring at least ``threshold``; ``reason`` is "failed"
     if that reduced problem has no plan valid on the full one."""
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit, solver)
     keep = support_closure(domain, problem)(
         {o.name for o in problem.objects if scores.get(o.name, 0.0) >= threshold})
     attempts.plan(keep, threshold)
@@ -227,7 +237,8 @@ def one_shot(domain: Domain, problem: Problem, scores: dict[str, float], thresho
 
 def top_k(domain: Domain, problem: Problem, scores: dict[str, float], k: int = 50,
           timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-          heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None) -> GuidedResult:
+          heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
+          solver: Solver | None = None) -> GuidedResult:
     """One attempt with the goal's objects and the ``k`` best-scoring others (ties go to
     the object listed first); the threshold recorded is the k-th best score."""
     if k < 0:
@@ -236,7 +247,7 @@ def top_k(domain: Domain, problem: Problem, scores: dict[str, float], k: int = 5
     others = [o.name for o in problem.objects if o.name not in goal]
     ranked = sorted(others, key=lambda name: -scores.get(name, 0.0))[:k]
     threshold = scores.get(ranked[-1], 0.0) if ranked else 1.0
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit, solver)
     attempts.plan(support_closure(domain, problem)(set(ranked) | goal), threshold)
     return attempts.result
 

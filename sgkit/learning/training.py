@@ -37,7 +37,9 @@ from torch.nn.functional import logsigmoid
 from tqdm import tqdm
 
 from ..pddl import Domain, Problem
-from .graphs import ObjectGraph, Vocabulary, disjoint_union, object_graph
+from ..pddl.model import is_variable
+from .graphs import (ObjectGraph, Vocabulary, disjoint_union, goal_variables,
+                     object_graph)
 from .models import MODELS, make_model
 
 Relation = tuple[str, str, str]                       # (sender, receiver, predicate)
@@ -95,7 +97,8 @@ def _sample(example: Example, vocabulary: Vocabulary, spatial: bool) -> _Sample:
     if unknown:
         raise ValueError(f"problem '{problem.name}': labels name unknown objects "
                          f"{', '.join(sorted(unknown))}")
-    nodes = torch.tensor([float(o in positives) for o in graph.objects])
+    # A goal variable stands for a goal object, which every label set holds.
+    nodes = torch.tensor([float(o in positives or is_variable(o)) for o in graph.objects])
     if len(example) > 3 and example[3] is not None:
         edges = [float(relation in example[3]) for relation in graph.relations]
     else:                                  # no relation labels: both ends important
@@ -192,7 +195,8 @@ class TrainedModel:
         """Each object's predicted importance, a probability."""
         graph = self.graph(domain, problem)
         objects, _ = self._logits(graph)
-        return dict(zip(graph.objects, torch.sigmoid(objects).tolist()))
+        scores = zip(graph.objects, torch.sigmoid(objects).tolist())
+        return {name: score for name, score in scores if not is_variable(name)}
 
     def relation_scores(self, domain: Domain, problem: Problem) -> dict[Relation, float]:
         """Each binary fact's predicted importance (GAT only).
@@ -275,12 +279,14 @@ def train(examples: Sequence[Example], config: TrainConfig = TrainConfig(),
     """Fit a scorer to labelled problems ``(domain, problem, positives[, relations])``.
 
     The vocabulary comes from the first example's domain; every other domain must fit it.
+    Goal variables become nodes (:mod:`.graphs`) when some training goal has them.
     Without a validation split (too few examples), early stopping watches the training loss.
     ``progress`` shows a tqdm bar with one tick per epoch.
     """
     if not examples:
         raise ValueError("train needs at least one labelled problem")
-    vocabulary = Vocabulary.from_domain(examples[0][0])
+    variables = any(goal_variables(example[1].goal) for example in examples)
+    vocabulary = Vocabulary.from_domain(examples[0][0], variables)
     samples = [_sample(example, vocabulary, config.spatial) for example in examples]
     training, validation = _split(samples, config)
     held_out = _batch(validation) if validation else None

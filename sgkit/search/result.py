@@ -14,7 +14,9 @@ class PlanResult:
 
     ``reason`` is ``"solved"``, ``"unsolvable"`` (the search space was exhausted: proven),
     ``"timeout"``, ``"node-limit"`` or, for incomplete strategies such as enforced
-    hill-climbing, ``"failed"`` (gave up without a proof).
+    hill-climbing, ``"failed"`` (gave up without a proof). A plan from a peer planner
+    (:func:`sgkit.bench.runner.solve_with_peer`) comes as text: ``steps`` holds it and
+    ``plan`` stays empty, since sgkit never grounded the task.
     """
 
     solved: bool
@@ -26,10 +28,13 @@ class PlanResult:
     search_time: float = 0.0
     peak_frontier: int = 0
     ground_time: float = 0.0
+    steps: list[str] | None = None
 
     @property
     def actions(self) -> list[str]:
         """The plan as ``(action args)`` strings, without compiled goal-test steps."""
+        if self.steps is not None:
+            return list(self.steps)
         return [op.name for op in self.plan if not op.is_goal_test]
 
     @property
