@@ -1,12 +1,17 @@
-"""Thesis Tables 9-11 and Figure 20 with sgkit: PLOI, GAT, GAT-Regr and GAT-Spatial on Blocks.
+"""Thesis Tables 9-11 and Figure 20 with sgkit: PLOI, GAT, GAT-Regr, GAT-Spatial and baselines.
 
 Thesis 4.2.2 trains object scorers on 40 Blocks problems of 10-15 blocks and tests them on
 10 problems of 15-55 (here :func:`sgkit.learning.suites.blocks_suite` ``("b")``). Its rows,
 all run here on the same problems under the same time limit
 (:func:`sgkit.learning.experiments.run`), every plan validated on the full problem:
 
-* the plain planner on the full problem (the thesis's FD column; here sgkit's own planner);
+* plain planners on the full problem, the thesis's FD column: sgkit's own (lazy greedy
+  best-first, h_FF) and Fast Downward with the same search (``plain FD``,
+  :func:`sgkit.learning.experiments.peer`; left out where Fast Downward is not installed);
 * random guidance and K-NN guidance with PLOI's incremental planner (thesis 3.2.1, Table 9);
+* the two action baselines of :mod:`sgkit.learning.actions`: a policy cloned from plans,
+  followed without search (POLICY), and GNN action grounding, which searches with the
+  best-scoring ground operators only (GNN AG);
 * PLOI: the GNN trained on greedy sufficient object sets, incremental and one-shot;
 * GAT: the graph attention network with its relation head (3.2.2), same labels;
 * GAT-Regr: the GAT trained on regression-planner labels (3.2.3), one-shot as in the thesis
@@ -24,14 +29,15 @@ Usage::
     .venv/bin/python benchmarks/learning_blocks_gat.py           # measure the shipped models
     .venv/bin/python benchmarks/learning_blocks_gat.py --quick   # smoke test, benchmarks/out/quick/
 
-``--train`` writes the four checkpoints to ``--models`` (default ``data/models/``) with fixed
-seeds, and the labels to ``results/learning_blocks_gat-labels.csv``; regression labelling gets
-``--regression-timeout`` seconds a problem (10: at the library's default of 5 s, 6 of the 40
-regressions did not finish on this loaded machine). Each method runs ``--repeats`` times on
-each problem (default 3) and the run of median time counts. The measurement writes
-``learning_blocks_gat.md``, ``figures/learning_blocks_gat-*.png`` and
-``results/learning_blocks_gat.csv`` under ``--out`` (default ``benchmarks/``; a ``--quick``
-run, which would train its models for 5 epochs only, defaults to the git-ignored
+``--train`` writes the six checkpoints to ``--models`` (default ``data/models/``) with fixed
+seeds, and the labels to ``results/learning_blocks_gat-labels.csv``; regression labelling
+gets ``--regression-timeout`` seconds a problem (10: at the library's default of 5 s, 6 of
+the 40 regressions did not finish on this loaded machine); the two action scorers learn from
+sgkit's plans of the training problems (:func:`sgkit.learning.actions.demonstrate`). Each
+method runs ``--repeats`` times on each problem (default 3) and the run of median time
+counts. The measurement writes ``learning_blocks_gat.md``, ``figures/learning_blocks_gat-*.png``
+and ``results/learning_blocks_gat.csv`` under ``--out`` (default ``benchmarks/``; a
+``--quick`` run, which would train its models for 5 epochs only, defaults to the git-ignored
 ``benchmarks/out/quick/``, and with ``--train`` it wants a ``--models`` folder of its own).
 """
 
@@ -56,7 +62,8 @@ from tqdm import tqdm
 from sgkit.bench import reports
 from sgkit.bench.reports import cell
 from sgkit.bench.runner import machine
-from sgkit.learning import experiments, labels, thesis_numbers
+from sgkit.learning import actions, experiments, labels, thesis_numbers
+from sgkit.learning.actions import ActionModel
 from sgkit.learning.graphs import goal_atoms
 from sgkit.learning.guidance import knn_scorer, random_scorer
 from sgkit.learning.suites import Suite, blocks_suite
@@ -90,7 +97,24 @@ CHECKPOINTS = (
 )
 GAT_MODELS = ("gat-blocks-b", "gat-regr-blocks-b", "gat-spatial-blocks-b")
 
-BASELINES = ("plain planner", "random", "K-NN")
+
+@dataclass(frozen=True)
+class ActionCheckpoint:
+    """A shipped action scorer (:mod:`sgkit.learning.actions`), learnt from sgkit's plans."""
+
+    name: str
+    kind: str                # actions.GROUNDING or actions.POLICY
+    config: TrainConfig
+
+
+ACTION_CHECKPOINTS = (
+    ActionCheckpoint("gnn-ag-blocks-b", actions.GROUNDING,
+                     replace(actions.GROUNDING_CONFIG, seed=SEED)),
+    ActionCheckpoint("policy-blocks-b", actions.POLICY, TrainConfig(seed=SEED)),
+)
+FD = "fd-classic"            # the peer planner of the "plain FD" row
+
+BASELINES = ("plain planner", "plain FD", "random", "K-NN", "policy", "GNN AG")
 INCREMENTAL = ("random", "K-NN", "PLOI", "GAT", "GAT-Spatial", "GAT-Regr (incremental)")
 
 
@@ -166,7 +190,7 @@ def regression_labels(domain: Domain, problem: Problem, timeout: float) -> tuple
 
 def train_all(data: Suite, models: Path, out: Path, quick: bool,
               regression_timeout: float) -> list[dict]:
-    """Label the training problems, train the four checkpoints, write them and the labels.
+    """Label the training problems, train the six checkpoints, write them and the labels.
 
     Returns one line per checkpoint for the report: label and training seconds, epochs.
     """
@@ -184,6 +208,26 @@ def train_all(data: Suite, models: Path, out: Path, quick: bool,
         model.save(models / f"{checkpoint.name}.pt")
         lines.append({"checkpoint": checkpoint.name, "labels": checkpoint.labels,
                       "label_s": label_seconds[checkpoint.labels], "train_s": seconds,
+                      "epochs": len(model.history), "load": load})
+    return lines + train_actions(data, models, quick)
+
+
+def train_actions(data: Suite, models: Path, quick: bool) -> list[dict]:
+    """The two action scorers, from one set of demonstrations (sgkit's plans)."""
+    start = time.perf_counter()
+    demonstrations = actions.demonstrate(data.domain, data.train)
+    demonstrate_s = time.perf_counter() - start
+    trainers = {actions.GROUNDING: actions.train_grounding, actions.POLICY: actions.train_policy}
+    lines = []
+    for checkpoint in ACTION_CHECKPOINTS:
+        config = replace(checkpoint.config, epochs=5) if quick else checkpoint.config
+        load = os.getloadavg()[0]
+        start = time.perf_counter()
+        model = trainers[checkpoint.kind](demonstrations, config)
+        seconds = time.perf_counter() - start
+        model.save(models / f"{checkpoint.name}.pt")
+        lines.append({"checkpoint": checkpoint.name, "labels": f"plans ({checkpoint.kind})",
+                      "label_s": demonstrate_s, "train_s": seconds,
                       "epochs": len(model.history), "load": load})
     return lines
 
@@ -206,30 +250,39 @@ def write_labels(data: Suite, sets: dict[str, dict[str, set[str]]], fell_back: s
 
 # --- measuring ------------------------------------------------------------------------------
 
-def load_models(folder: Path) -> dict[str, TrainedModel]:
-    """The four checkpoints by name; a missing one ends the script with a one-line hint."""
-    loaded = {}
-    for checkpoint in CHECKPOINTS:
+def load_models(folder: Path) -> dict[str, TrainedModel | ActionModel]:
+    """The six checkpoints by name; a missing one ends the script with a one-line hint."""
+    loaded: dict[str, TrainedModel | ActionModel] = {}
+    for checkpoint in CHECKPOINTS + ACTION_CHECKPOINTS:
         path = folder / f"{checkpoint.name}.pt"
         if not path.is_file():
             sys.exit(f"{NAME}: no checkpoint {path}; make them with --train")
-        loaded[checkpoint.name] = TrainedModel.load(path)
+        reader = ActionModel if isinstance(checkpoint, ActionCheckpoint) else TrainedModel
+        loaded[checkpoint.name] = reader.load(path)
     return loaded
 
 
-def methods(models: dict[str, TrainedModel], gamma: float,
+def methods(models: dict[str, TrainedModel | ActionModel], gamma: float,
             threshold: float) -> dict[str, experiments.Method]:
-    """The rows of Table 9 (and one extra: GAT-Regr with the incremental planner)."""
+    """The rows of Table 9 in the thesis's order (and one extra: GAT-Regr with the
+    incremental planner); "plain FD" only where Fast Downward runs."""
     def incremental(name: str) -> experiments.Method:
         return experiments.guided(models[name].scores, "incremental", gamma=gamma)
 
     def one_shot(name: str) -> experiments.Method:
         return experiments.guided(models[name].scores, "one-shot", threshold=threshold)
 
+    policy, grounding = models["policy-blocks-b"], models["gnn-ag-blocks-b"]
+    fd = {} if experiments.peer_missing(FD) else {"plain FD": experiments.peer(FD)}
     return {
         "plain planner": experiments.plain(),
+        **fd,
         "random": experiments.guided(random_scorer(SEED), "incremental", gamma=gamma),
         "K-NN": experiments.guided(knn_scorer(), "incremental", gamma=gamma),
+        "policy": lambda domain, problem, timeout: actions.follow_policy(
+            domain, problem, policy, timeout=timeout),
+        "GNN AG": lambda domain, problem, timeout: actions.action_grounding(
+            domain, problem, grounding.operator_scores, gamma, timeout),
         "PLOI": incremental("ploi-blocks-b"),
         "PLOI one-shot": one_shot("ploi-blocks-b"),
         "GAT": incremental("gat-blocks-b"),
@@ -293,6 +346,30 @@ def predictions(models: dict[str, TrainedModel], data: Suite,
     return pd.DataFrame(objects), pd.DataFrame(relations)
 
 
+def action_baselines(models: dict[str, TrainedModel | ActionModel], data: Suite,
+                     rows: pd.DataFrame, gamma: float, timeout: float) -> pd.DataFrame:
+    """Per test problem, what the two action baselines did beyond Table 9's columns: how
+    many of the ground operators GNN AG searched when it found its plan and in how many
+    attempts; how the policy's walk ended and after how many steps. Both are run once more
+    here (they are deterministic), since the table's rows keep no operator counts."""
+    plain = rows[rows.method == "plain planner"].set_index("problem")["plan_length"]
+    lines = []
+    for problem in data.test:
+        grounded = actions.action_grounding(data.domain, problem,
+                                            models["gnn-ag-blocks-b"].operator_scores, gamma,
+                                            timeout)
+        walked = actions.follow_policy(data.domain, problem, models["policy-blocks-b"],
+                                       timeout=timeout)
+        lines.append({"problem": problem.name, "blocks": len(problem.objects),
+                      "ground operators": grounded.operators_total,
+                      "GNN AG searched": grounded.operators_used,
+                      "GNN AG attempts": grounded.iterations,
+                      "GNN AG": grounded.reason, "policy": walked.reason,
+                      "policy steps": walked.length,
+                      "plain planner's plan": plain.get(problem.name)})
+    return pd.DataFrame(lines).set_index("problem")
+
+
 def goal_relations(problem: Problem) -> set[tuple[str, str, str]]:
     """The goal's binary facts as relations (sender, receiver, predicate)."""
     return {(a.args[0], a.args[1], a.predicate) for a in goal_atoms(problem.goal)
@@ -341,6 +418,7 @@ def per_problem(rows: pd.DataFrame, column: str, thesis: dict[str, dict[str, flo
 def times_plot(rows: pd.DataFrame, path: Path) -> None:
     """Table 10 as a plot: time per test problem, one line per method (failures left out)."""
     figure, axes = plt.subplots(figsize=(10, 5))
+    axes.set_prop_cycle(color=plt.cm.tab20.colors)    # a colour each for a dozen methods
     problems = list(dict.fromkeys(rows["problem"]))
     for method, group in rows.groupby("method", sort=False):
         solved = group[group.solved].set_index("problem")["time_s"]
@@ -392,7 +470,8 @@ def totals(frame: pd.DataFrame, title: str) -> str:
 
 
 def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
-           relations: pd.DataFrame, models: dict[str, TrainedModel],
+           relations: pd.DataFrame, baselines: pd.DataFrame,
+           models: dict[str, TrainedModel | ActionModel],
            training: list[dict], loads: tuple[tuple[float, ...], ...],
            out: Path, seconds: float) -> str:
     repeats = 1 if args.quick else args.repeats
@@ -400,7 +479,8 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
     first, measuring, end = (" ".join(f"{x:.2f}" for x in load) for load in loads)
     table = table9(rows)
     parts = [
-        f"# Blocks suite b: PLOI, GAT, GAT-Regr, GAT-Spatial (thesis Tables 9-11, Figure 20)",
+        "# Blocks suite b: PLOI, GAT, GAT-Regr, GAT-Spatial and baselines "
+        "(thesis Tables 9-11, Figure 20)",
         "",
         f"Command: `python benchmarks/{command}`  ",
         f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {machine()}; "
@@ -416,12 +496,18 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
         "",
         "Thesis numbers are the thesis's own (Fast Downward, other hardware, other problems "
         "of the same sizes): compare shapes, not seconds. The thesis's FD column includes "
-        "FD's translator; our plain planner is sgkit's (lazy greedy best-first, h_FF).",
+        "FD's translator, and so does our *plain FD* row (Fast Downward, lazy greedy "
+        "best-first with h_FF, run end to end as a separate process); the *plain planner* "
+        "row is sgkit's own planner with the same search. Both get the thesis's FD numbers "
+        "beside them." + fd_note(),
         "",
         "## Table 9: model comparison",
         "",
         "Time is the mean (and population std) over all test problems, a failure counting "
-        "the time it took; plan length is over solved problems.",
+        "the time it took; plan length is over solved problems. *Objects used* is the "
+        "objects of the last reduced problem; for GNN AG, the objects named by the "
+        "operators it last searched with; for the policy, which reads the whole problem, "
+        "all of them.",
         "",
         markdown(table),
         "",
@@ -444,6 +530,18 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
         "## Targets (issue 5)",
         "",
         targets(table),
+        "",
+        "## The action baselines",
+        "",
+        "GNN AG searches the ground task with only the operators scoring at least "
+        f"{args.gamma:g}^k, k = 1, 2, ... (skipping thresholds that add none): *searched* is "
+        "how many of the ground operators its successful attempt kept. The policy applies, "
+        "from the initial state, its best-scoring operator leading to a state not seen "
+        "before, with no search: it ends *stuck* (every successor seen), at the *horizon* "
+        "(4 steps per goal fact + 50) or solved. Its steps are beside the plain planner's "
+        "plan length.",
+        "",
+        reports.markdown(baselines, digits=0, corner=None),       # counts only
         "",
         "## What the models predict",
         "",
@@ -476,14 +574,22 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, objects: pd.DataFrame,
     return "\n".join(parts) + "\n"
 
 
+def fd_note() -> str:
+    """A sentence on why there is no plain FD row, if there is none."""
+    missing = experiments.peer_missing(FD)
+    return f" Fast Downward cannot run here ({missing}): no plain FD row." if missing else ""
+
+
 def targets(table: pd.DataFrame) -> str:
     """Issue 5's targets for this suite, met or not, and PLOI's speed-ups in this run."""
     lines = []
     if {"PLOI", "plain planner", "random"} <= set(table.index):
         ploi = table.loc["PLOI", "time mean (s)"]
+        fd = (f", {table.loc['plain FD', 'time mean (s)'] / ploi:.1f}x faster than plain FD"
+              if "plain FD" in table.index else "")
         lines.append(f"- Mean time per problem: PLOI is "
                      f"{table.loc['plain planner', 'time mean (s)'] / ploi:.1f}x faster than the "
-                     f"plain planner and {table.loc['random', 'time mean (s)'] / ploi:.1f}x "
+                     f"plain planner{fd} and {table.loc['random', 'time mean (s)'] / ploi:.1f}x "
                      "faster than random guidance (no target on this suite).")
     if "GAT-Regr (one-shot)" in table.index:
         line = table.loc["GAT-Regr (one-shot)"]
@@ -540,13 +646,15 @@ def main(argv: list[str] | None = None) -> int:
     repeats = 1 if args.quick else args.repeats
     rows = measure(methods(models, args.gamma, args.threshold), data, args.timeout, repeats)
     objects, relations = predictions(models, data, args.threshold)
+    baselines = action_baselines(models, data, rows, args.gamma, args.timeout)
     seconds = time.perf_counter() - start
     loads = (first_load, start_load, os.getloadavg())
     rows.insert(2, "blocks", rows["objects_total"])
     rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
     save_figure(figure_20(rows)[0].figure, args.out / "figures" / f"{NAME}-figure20.png", 110)
     times_plot(rows, args.out / "figures" / f"{NAME}-times.png")
-    text = report(args, rows, objects, relations, models, training, loads, args.out, seconds)
+    text = report(args, rows, objects, relations, baselines, models, training, loads,
+                  args.out, seconds)
     (args.out / f"{NAME}.md").write_text(text)
     print(markdown(table9(rows)))
     return 0

@@ -24,7 +24,7 @@ scoring and every attempt.
 
 Checkpoints (``--train``, seeded): ``data/models/ploi-house.pt`` learns from the default
 train tasks of the training houses (Rearrangement(1, 2, 5), Courier(2, 4), Courier(3, 6)),
-``data/models/ploi-sgplan.pt`` from SGPlan train tasks; both use plan labels
+``data/models/ploi-sgplan.pt`` from SGPlan train tasks (30 of each type); both use plan labels
 (:func:`sgkit.learning.labels.plan_objects`). The house labels are the objects of a plan
 found on the SCRUB-pruned problem and checked on the full one: the full problems take the
 plain planner up to a minute each, the pruned ones a fraction of a second.
@@ -77,6 +77,9 @@ SEED = 0
 CONFIG = TrainConfig(model="gnn", hidden=32, steps=3, epochs=200, patience=20, seed=SEED)
 CHECKPOINTS = {"house": "ploi-house.pt", "sgplan": "ploi-sgplan.pt"}
 LEARNED = ("PLOI", "PLOI hierarchical", "PLOI goal agenda")
+# SGPlan train tasks per task type. Labelling is fast (plans on rooms take milliseconds), and
+# with 6 a type (42 tasks) PLOI needed 7.0 attempts on average; with 30 (210 tasks), 3.8.
+SGPLAN_TRAIN_PER_TYPE = 30
 
 
 # --- the problems ---------------------------------------------------------------------------
@@ -226,6 +229,28 @@ def target(rows: pd.DataFrame) -> str:
             f"{time_of['SCRUB']:.3f} s). {verdicts}.")
 
 
+def sgplan_paragraph(rows: pd.DataFrame) -> str:
+    """What the SGPlan rows say, in this run's numbers."""
+    rooms = rows[rows["suite"] == "SGPlan test-unseen"]
+    if rooms.empty:
+        return ""
+    table = experiments.summary(rooms)
+    time_of = table["time mean (s)"]
+    attempts = rooms[rooms["method"] == "PLOI"]["iterations"].mean()
+    return (
+        "An SGPlan goal is existential (\"some cloth in some garbage can\"): its atoms name "
+        "variables, not objects, so the object graph (`sgkit.learning.graphs`) gives each "
+        "goal variable a node of its own, joined to the objects that could stand for it; "
+        "without them the GNN would see no goal at all. Over all SGPlan tasks here, PLOI "
+        f"takes {time_of['PLOI']:.3f} s per task in {attempts:.1f} attempts, keeping "
+        f"{table.loc['PLOI', 'objects used']:.1f} of {rooms['objects_total'].mean():.1f} "
+        f"objects; the plain planner {time_of['plain']:.3f} s, K-NN {time_of['K-NN']:.3f} s, "
+        f"SCRUB {time_of['SCRUB']:.3f} s with {table.loc['SCRUB', 'objects used']:.1f} "
+        "objects. A single room is small and SCRUB's rules, which read the goal's quantified "
+        "types, keep nearly exactly what a plan needs there. An existential goal has no "
+        "agenda, so there the goal agenda rows are the incremental planner.")
+
+
 def agenda_line(rows: pd.DataFrame) -> str:
     """The goal agenda with learned scores against the same agenda with SCRUB's rules."""
     lines = []
@@ -314,12 +339,7 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, training: list[dict],
         "smaller problems; its SCRUB row shows how much of its gain is the agenda's and how "
         "much the scorer's.",
         "",
-        "On SGPlan the learned rows lose to SCRUB and K-NN for a reason of input, not of "
-        "learning: an SGPlan goal is existential (\"some cloth in some garbage can\"), and "
-        "PLOI's object graph (`sgkit.learning.graphs`) draws only ground goal atoms, so the "
-        "GNN sees no goal at all and scores objects by what tends to be useful in any task; "
-        "SCRUB and K-NN read the goal's quantified types. An existential goal has no agenda, "
-        "so there the goal agenda rows are the incremental planner.",
+        sgplan_paragraph(rows),
         "",
         agenda_line(rows),
         "",
@@ -366,7 +386,8 @@ def suites(args: argparse.Namespace) -> dict[str, Scenes]:
     if args.quick:
         return {"sgplan": sgplan_suite(1, 2, ("PaP", "PHeP")),
                 "house": house_suite(1, 0, 1, k=2)}
-    return {"sgplan": sgplan_suite(args.per_type, 6, tuple(sgplan.TASK_TYPES)),
+    return {"sgplan": sgplan_suite(args.per_type, SGPLAN_TRAIN_PER_TYPE,
+                                   tuple(sgplan.TASK_TYPES)),
             "house": house_suite(args.rearrangements, args.couriers, 8)}
 
 

@@ -19,8 +19,12 @@ from sgkit.learning.suites import blocks_suite
 from sgkit.learning.training import MODELS_DIR, TrainedModel, shipped_model
 
 NAME = "learning_blocks_gat"
-METHODS = ["plain planner", "random", "K-NN", "PLOI", "PLOI one-shot", "GAT",
-           "GAT-Regr (one-shot)", "GAT-Spatial", "GAT-Regr (incremental)"]
+# The plain FD row (Fast Downward) is there only where Fast Downward runs.
+FD = [] if experiments.peer_missing("fd-classic") else ["plain FD"]
+METHODS = ["plain planner", *FD, "random", "K-NN", "policy", "GNN AG", "PLOI", "PLOI one-shot",
+           "GAT", "GAT-Regr (one-shot)", "GAT-Spatial", "GAT-Regr (incremental)"]
+CHECKPOINTS = {"ploi-blocks-b.pt", "gat-blocks-b.pt", "gat-regr-blocks-b.pt",
+               "gat-spatial-blocks-b.pt", "gnn-ag-blocks-b.pt", "policy-blocks-b.pt"}
 CSV_COLUMNS = ["method", "problem", "blocks", "objects_total", "solved", "time_s",
                "inference_s", "plan_length", "objects_used", "iterations"]
 
@@ -41,7 +45,7 @@ def check_outputs(out: Path, problems: int, must_solve: list[str]) -> None:
     page = (out / f"{NAME}.md").read_text()
     assert table_rows(page, "## Table 9") == METHODS
     assert "(thesis)" in page and "Command: `python benchmarks/" in page
-    assert "load average" in page
+    assert "load average" in page and "## The action baselines" in page
     for figure in ("figure20", "times"):
         assert (out / "figures" / f"{NAME}-{figure}.png").stat().st_size > 1000
     with open(out / "results" / f"{NAME}.csv") as file:
@@ -52,11 +56,12 @@ def check_outputs(out: Path, problems: int, must_solve: list[str]) -> None:
     assert all(row["solved"] == "True" for row in rows if row["method"] in must_solve)
 
 
-@pytest.mark.skipif(not (MODELS_DIR / "gat-blocks-b.pt").is_file(),
+@pytest.mark.skipif(not all((MODELS_DIR / name).is_file() for name in CHECKPOINTS),
                     reason="no shipped models")
 def test_quick_run_with_the_shipped_models_writes_every_table(tmp_path, benchmark_script):
     assert benchmark_script(NAME).main(["--quick", "--out", str(tmp_path)]) == 0
-    check_outputs(tmp_path, problems=2, must_solve=METHODS)     # one-shot ones included
+    # one-shot ones included; the policy has no search to fall back on
+    check_outputs(tmp_path, problems=2, must_solve=[m for m in METHODS if m != "policy"])
 
 
 @pytest.mark.slow
@@ -65,9 +70,9 @@ def test_quick_run_trains_its_own_models(tmp_path, benchmark_script):
     assert benchmark_script(NAME).main(["--quick", "--train", "--out", str(tmp_path),
                                "--models", str(models)]) == 0
     # models trained for 5 epochs may well fail one-shot; with recourse they cannot fail
-    check_outputs(tmp_path, problems=2, must_solve=[m for m in METHODS if "one-shot" not in m])
-    assert {p.name for p in models.iterdir()} == {
-        "ploi-blocks-b.pt", "gat-blocks-b.pt", "gat-regr-blocks-b.pt", "gat-spatial-blocks-b.pt"}
+    check_outputs(tmp_path, problems=2,
+                  must_solve=[m for m in METHODS if "one-shot" not in m and m != "policy"])
+    assert {p.name for p in models.iterdir()} == CHECKPOINTS
     with open(tmp_path / "results" / f"{NAME}-labels.csv") as file:
         labels = list(csv.DictReader(file))
     assert len(labels) == 6 and all(row["sufficient"] for row in labels)

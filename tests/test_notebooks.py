@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import nbformat
@@ -17,10 +18,11 @@ def test_there_are_notebooks():
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_is_committed_without_outputs(path):
-    notebook = nbformat.read(path, as_version=4)
-    for cell in notebook.cells:
-        if cell.cell_type == "code":
-            assert cell.outputs == [] and cell.execution_count is None, \
+    notebook = json.loads(path.read_text())      # as written: nbformat.read would add ids
+    for cell in notebook["cells"]:
+        assert cell.get("id"), f"{path.name}: a cell without an id (nbformat 4.5 needs one)"
+        if cell["cell_type"] == "code":
+            assert cell["outputs"] == [] and cell["execution_count"] is None, \
                 f"{path.name}: strip outputs before committing"
 
 

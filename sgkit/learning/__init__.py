@@ -7,11 +7,18 @@ network that also scores relations, better labels from a regression planner, and
 attributes. The package, one idea per module:
 
 * ``graphs``: a problem as PLOI's object graph (Figure 9), with spatial attributes (3.2.4),
-  and the vocabulary of types and predicates a model was trained on.
+  goal variables as nodes (for existential goals), and the vocabulary of types and
+  predicates a model was trained on.
 * ``models``: PLOI's encode-process-decode GNN and the thesis's GAT (3.2.2).
 * ``training``: the weighted cross-entropy loss, early stopping, checkpoints, ``sgkit train``.
 * ``labels``: what to train on: greedy sufficient object sets, regression and plan labels.
 * ``guidance``: scorers over objects: the trained models, random guidance, K-NN to the goal.
 * ``planners``: planning over scores: incremental (PLOI's gamma schedule), one-shot, top-K.
+* ``actions``: Table 9's baselines that score ground actions: GNN action grounding and a
+  policy cloned from plans.
+* ``experiments``: methods side by side on test problems, the thesis's summary columns, and
+  peer planners (Fast Downward) as rows or as PLOI's inner planner.
+* ``layers``: GCN, R-GCN, GAT and message passing written out, for notebook 06.
 * ``suites``: the Blocks train/test suites of the thesis's experiments and PDDLGym folders.
+* ``thesis_numbers``: the thesis's published Tables 7-11, printed beside ours.
 """

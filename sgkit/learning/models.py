@@ -82,14 +82,19 @@ class PLOIGNN(nn.Module):
         self.update_node = mlp(2 * hidden, hidden, hidden)           # [v, mean incoming e]
         self.decode = mlp(hidden, hidden, 1, last_relu=False)
 
-    def forward(self, graph: ObjectGraph) -> torch.Tensor:
+    def embed(self, graph: ObjectGraph) -> torch.Tensor:
+        """Each node's latent vector [N, hidden] after encoding and message passing: what
+        the decoder reads (and what :mod:`.actions` decodes into action scores instead)."""
         senders, receivers, features = arcs(graph)
         nodes = graph.num_nodes
         v, e = self.encode_node(graph.node_features), self.encode_edge(features)
         for _ in range(self.steps):
             e = self.update_edge(torch.cat([e, v[receivers], v[senders]], dim=1))
             v = self.update_node(torch.cat([v, mean_incoming(e, receivers, nodes)], dim=1))
-        return self.decode(v).squeeze(1)
+        return v
+
+    def forward(self, graph: ObjectGraph) -> torch.Tensor:
+        return self.decode(self.embed(graph)).squeeze(1)
 
 
 class GAT(nn.Module):

@@ -65,8 +65,11 @@ TABLE_9: dict[str, dict[str, float]] = {
 # call them), in the thesis's order, each with the name the thesis gives the row.
 THESIS_NAMES: dict[str, str] = {
     "plain planner": "FD",
+    "plain FD": "FD",
     "random": "RAND",
     "K-NN": "K-NN",
+    "policy": "POLICY",
+    "GNN AG": "GNN AG",
     "PLOI": "PLOI",
     "PLOI one-shot": "PLOI 1-SHOT",
     "GAT": "GAT",

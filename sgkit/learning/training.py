@@ -29,7 +29,7 @@ import time
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Iterator, Sequence, Union
+from typing import Callable, Iterator, Sequence, TypeVar, Union
 
 import torch
 from torch import nn
@@ -46,6 +46,8 @@ Relation = tuple[str, str, str]                       # (sender, receiver, predi
 Example = Union[tuple[Domain, Problem, set[str]],
                 tuple[Domain, Problem, set[str], set[Relation]]]
 CHECKPOINT_FORMAT = "sgkit-object-scorer-1"
+Item = TypeVar("Item")            # what :func:`fit` trains on: a problem's sample(s)
+Batch = TypeVar("Batch")          # ... and what a group of them becomes for the network
 #: The checkpoints shipped with sgkit (``data/models/`` of the repository, with a README
 #: saying which script made each): what notebooks, tests and experiment scripts load.
 MODELS_DIR = Path(__file__).resolve().parents[2] / "data" / "models"
@@ -149,7 +151,7 @@ def one_torch_thread() -> Iterator[None]:
 
 
 @contextmanager
-def _reproducible(seed: int) -> Iterator[None]:
+def reproducible(seed: int) -> Iterator[None]:
     """Seeded, deterministic and on one thread; the caller's settings come back after.
 
     The global random generator is forked, so training does not disturb the caller's.
@@ -228,27 +230,44 @@ class TrainedModel:
     @classmethod
     def load(cls, path: str | Path, domain: Domain | None = None) -> "TrainedModel":
         """Read a checkpoint; with ``domain``, also check the model knows its names."""
-        try:
-            data = torch.load(path, map_location="cpu", weights_only=True)
-        except FileNotFoundError:
-            raise ValueError(f"{path}: no such checkpoint file") from None
-        except Exception as error:     # any unpickling failure means: not a checkpoint
-            raise ValueError(f"{path}: not an sgkit checkpoint "
-                             f"(torch.load failed with {type(error).__name__})") from None
-        if not isinstance(data, dict) or data.get("format") != CHECKPOINT_FORMAT:
-            raise ValueError(f"{path}: not an sgkit checkpoint (no '{CHECKPOINT_FORMAT}' marker)")
-        try:
+        data = read_checkpoint(path, CHECKPOINT_FORMAT, "checkpoint")
+        with damaged_checkpoint(path):
             config = TrainConfig(**data["config"])
             vocabulary = Vocabulary.from_dict(data["vocabulary"])
             network = _network(config, vocabulary)
             network.load_state_dict(data["state_dict"])
-        except (KeyError, TypeError, ValueError, RuntimeError) as error:
-            first_line = str(error).splitlines()[0] if str(error) else type(error).__name__
-            raise ValueError(f"{path}: damaged sgkit checkpoint ({first_line})") from None
         model = cls(config, vocabulary, network, list(data.get("history", [])))
         if domain is not None:
             vocabulary.check(domain)
         return model
+
+
+def read_checkpoint(path: str | Path, marker: str, kind: str) -> dict:
+    """What a checkpoint file holds, or a one-line ValueError naming the file: missing, not
+    a torch file, or not an sgkit ``kind`` (its ``"format"`` entry is not ``marker``)."""
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=True)
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such checkpoint file") from None
+    except Exception as error:     # any unpickling failure means: not a checkpoint
+        raise ValueError(f"{path}: not an sgkit checkpoint "
+                         f"(torch.load failed with {type(error).__name__})") from None
+    found = data.get("format") if isinstance(data, dict) else None
+    if found != marker:
+        raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
+                         + (f"; it is a '{found}' checkpoint)" if found else ")"))
+    return data
+
+
+@contextmanager
+def damaged_checkpoint(path: str | Path) -> Iterator[None]:
+    """Missing entries or mismatched weights inside the block become one line naming the
+    file: a checkpoint with the right marker but the wrong contents."""
+    try:
+        yield
+    except (KeyError, TypeError, ValueError, RuntimeError) as error:
+        first_line = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise ValueError(f"{path}: damaged sgkit checkpoint ({first_line})") from None
 
 
 def shipped_model(name: str) -> Path:
@@ -266,12 +285,13 @@ def shipped_model(name: str) -> Path:
 
 # --- Training -------------------------------------------------------------------------------
 
-def _split(samples: list[_Sample], config: TrainConfig) -> tuple[list[_Sample], list[_Sample]]:
-    """A seeded hold-out: ``validation_fraction`` of the problems, none if that rounds to 0."""
-    order = list(range(len(samples)))
+def hold_out(items: list[Item], config: TrainConfig) -> tuple[list[Item], list[Item]]:
+    """A seeded hold-out: (training, validation), ``validation_fraction`` of the items (the
+    problems) held out, none if that rounds to 0."""
+    order = list(range(len(items)))
     random.Random(config.seed).shuffle(order)
-    held = int(len(samples) * config.validation_fraction)
-    return [samples[i] for i in order[held:]], [samples[i] for i in order[:held]]
+    held = int(len(items) * config.validation_fraction)
+    return [items[i] for i in order[held:]], [items[i] for i in order[:held]]
 
 
 def train(examples: Sequence[Example], config: TrainConfig = TrainConfig(),
@@ -288,50 +308,61 @@ def train(examples: Sequence[Example], config: TrainConfig = TrainConfig(),
     variables = any(goal_variables(example[1].goal) for example in examples)
     vocabulary = Vocabulary.from_domain(examples[0][0], variables)
     samples = [_sample(example, vocabulary, config.spatial) for example in examples]
-    training, validation = _split(samples, config)
-    held_out = _batch(validation) if validation else None
-    with _reproducible(config.seed):
+    training, validation = hold_out(samples, config)
+    with reproducible(config.seed):
         network = _network(config, vocabulary)
-        optimizer = torch.optim.Adam(network.parameters(), lr=config.lr)
-        shuffle = torch.Generator().manual_seed(config.seed)
-        history: list[dict] = []
-        best_loss, best_state, stale = math.inf, None, 0
-        epochs = tqdm(range(1, config.epochs + 1), desc=f"training {config.model}",
-                      unit="epoch", disable=not progress)
-        for epoch in epochs:
-            train_loss = _epoch(network, optimizer, training, config, shuffle)
-            network.eval()
-            with torch.no_grad():
-                val_loss = _loss(network, held_out, config).item() if held_out else None
-            history.append({"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss})
-            watched = train_loss if val_loss is None else val_loss
-            epochs.set_postfix(loss=f"{train_loss:.4f}",
-                               val=f"{val_loss:.4f}" if val_loss is not None else "-")
-            if watched < best_loss - 1e-6:
-                best_loss, stale = watched, 0
-                best_state = {k: v.clone() for k, v in network.state_dict().items()}
-            else:
-                stale += 1
-                if stale >= config.patience:
-                    break
-        network.load_state_dict(best_state)
+        history = fit(network, training, validation, _batch,
+                      lambda net, batch: _loss(net, batch, config), config,
+                      f"training {config.model}", progress)
     return TrainedModel(config, vocabulary, network, history)
 
 
-def _epoch(network: nn.Module, optimizer: torch.optim.Optimizer, samples: list[_Sample],
-           config: TrainConfig, shuffle: torch.Generator) -> float:
-    """One pass over the training problems in a fresh order; the mean batch loss."""
-    network.train()
-    order = torch.randperm(len(samples), generator=shuffle).tolist()
-    losses = []
-    for start in range(0, len(order), config.batch_size):
-        batch = _batch([samples[i] for i in order[start:start + config.batch_size]])
-        optimizer.zero_grad()
-        loss = _loss(network, batch, config)
-        loss.backward()
-        optimizer.step()
-        losses.append(loss.item())
-    return sum(losses) / len(losses)
+def fit(network: nn.Module, training: list[Item], validation: list[Item],
+        batch: Callable[[list[Item]], Batch], loss: Callable[[nn.Module, Batch], torch.Tensor],
+        config: TrainConfig, description: str, progress: bool = True) -> list[dict]:
+    """PLOI's recipe (2.4.2a) for any network and loss; the history, one dict per epoch.
+
+    Adam, each epoch a fresh order of the ``training`` items (problems) in ``batch``-ed
+    groups of ``config.batch_size``, and early stopping: after ``config.patience`` epochs
+    without a better loss on the ``validation`` items (on the training loss if there are
+    none) training stops and ``network`` is left with its best epoch's weights. Call it
+    under :func:`reproducible`, after building the network, so that runs repeat exactly.
+    """
+    held_out = batch(validation) if validation else None
+    optimizer = torch.optim.Adam(network.parameters(), lr=config.lr)
+    shuffle = torch.Generator().manual_seed(config.seed)
+    history: list[dict] = []
+    best_loss, best_state, stale = math.inf, None, 0
+    epochs = tqdm(range(1, config.epochs + 1), desc=description, unit="epoch",
+                  disable=not progress)
+    for epoch in epochs:
+        network.train()
+        order = torch.randperm(len(training), generator=shuffle).tolist()
+        losses = []
+        for start in range(0, len(order), config.batch_size):
+            group = [training[i] for i in order[start:start + config.batch_size]]
+            step = loss(network, batch(group))
+            optimizer.zero_grad()
+            step.backward()
+            optimizer.step()
+            losses.append(step.item())
+        train_loss = sum(losses) / len(losses)
+        network.eval()
+        with torch.no_grad():
+            val_loss = loss(network, held_out).item() if held_out is not None else None
+        history.append({"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss})
+        watched = train_loss if val_loss is None else val_loss
+        epochs.set_postfix(loss=f"{train_loss:.4f}",
+                           val=f"{val_loss:.4f}" if val_loss is not None else "-")
+        if watched < best_loss - 1e-6:
+            best_loss, stale = watched, 0
+            best_state = {k: v.clone() for k, v in network.state_dict().items()}
+        else:
+            stale += 1
+            if stale >= config.patience:
+                break
+    network.load_state_dict(best_state)
+    return history
 
 
 # --- sgkit train ----------------------------------------------------------------------------

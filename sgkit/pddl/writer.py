@@ -7,7 +7,7 @@ tests check it on all of PDDLGym.
 
 from __future__ import annotations
 
-from .model import (ROOT_TYPE, Action, And, AndEffect, Atom, Domain, Effect, Exists, Forall,
+from .model import (ROOT_TYPE, Action, And, AndEffect, Atom, Domain, Effect, Exists,
                     ForallEffect, Formula, Imply, Increase, Literal, Not, Or, Problem,
                     TypedName, When)
 
