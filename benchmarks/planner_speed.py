@@ -50,7 +50,7 @@ from pathlib import Path
 from typing import Callable
 
 import sgkit
-from sgkit.bench.runner import machine as bench_machine
+from sgkit.bench.runner import load_average as load_averages, machine as bench_machine
 from sgkit.domains import blocks, pddlgym
 from sgkit.errors import PDDLError
 from sgkit.pddl import Domain, Problem, write_domain, write_problem
@@ -482,7 +482,7 @@ def write_csv(path: Path, rows: list[dict]) -> None:
 
 def load_average() -> str:
     """The 1, 5 and 15 minute load averages: above the CPU count, planners shared the CPUs."""
-    return ", ".join(f"{x:.2f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "?"
+    return ", ".join(f"{x:.2f}" for x in load_averages()) or "?"
 
 
 def machine() -> str:

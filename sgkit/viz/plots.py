@@ -205,6 +205,8 @@ def figure_20(rows: "pd.DataFrame", axes: Sequence[Axes] | None = None) -> Seque
     if axes is None:
         _, axes = plt.subplots(1, 2, figsize=(12.0, 4.5))
     left, right = axes
+    for ax in axes:
+        ax.set_prop_cycle(color=plt.cm.tab20.colors)      # a colour each for a dozen methods
     for method, line in summary(rows).iterrows():
         for ax, x in ((left, line["plan length"]), (right, 1.0 - line["failure rate"])):
             ax.errorbar(x, line["time mean (s)"], yerr=line["time std (s)"], fmt="o",
