@@ -28,7 +28,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
                   "hc", "regression"]
 HEURISTIC_CHOICES = ["ff", "add", "max", "goalcount", "cea", "lmcount", "blind"]
-GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn"]        # sgkit.learning.guidance.GUIDANCE
+GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guidance.GUIDANCE
+                    "ag", "policy"]                        # ...and the action baselines
 MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
                 "agenda"]
 EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
@@ -58,16 +59,25 @@ def plan_command(args: argparse.Namespace) -> int:
         result = solve_files(args.domain, args.problem, strategy=args.search,
                              heuristic=args.heuristic, timeout=args.timeout,
                              node_limit=args.node_limit)
-    else:                                  # PLOI-style planning over object scores (issue 5)
+    else:                                  # guided planning (issue 5)
         from .domains.pddlgym import load
-        from .learning.planners import guided_plan
 
         domain, problem = load(args.domain, args.problem)
-        result = guided_plan(domain, problem, args.guidance, args.model, args.mode,
-                             args.gamma, args.k, args.seed, args.timeout, args.search,
-                             args.heuristic, args.node_limit)
-        extra = {"objects_used": result.objects_used, "objects_total": result.objects_total,
-                 "iterations": result.iterations, "inference_time": result.inference_time}
+        if args.guidance in ("ag", "policy"):      # Table 9's action baselines
+            from .learning.actions import action_plan
+
+            result = action_plan(domain, problem, args.guidance, args.model, args.gamma,
+                                 args.timeout, args.search, args.heuristic)
+            extra = {"operators_used": result.operators_used,
+                     "operators_total": result.operators_total}
+        else:                              # PLOI-style planning over object scores
+            from .learning.planners import guided_plan
+
+            result = guided_plan(domain, problem, args.guidance, args.model, args.mode,
+                                 args.gamma, args.k, args.seed, args.timeout, args.search,
+                                 args.heuristic, args.node_limit)
+        extra |= {"objects_used": result.objects_used, "objects_total": result.objects_total,
+                  "iterations": result.iterations, "inference_time": result.inference_time}
     total = time.perf_counter() - start
     if args.json:
         _print_json({"solved": result.solved, "plan": result.actions, "length": result.length,
@@ -235,10 +245,11 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
     guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
-    guided.add_argument("--model", default=None, help="checkpoint for gnn/gat guidance")
+    guided.add_argument("--model", default=None,
+                        help="checkpoint for gnn/gat (object) or ag/policy (action) guidance")
     guided.add_argument("--mode", choices=MODE_CHOICES, default="incremental")
     guided.add_argument("--gamma", type=float, default=0.9,
-                        help="threshold decay (incremental) or threshold (one-shot)")
+                        help="threshold decay (incremental, ag) or threshold (one-shot)")
     guided.add_argument("--k", type=_positive, default=50, help="objects kept by top-k")
     guided.add_argument("--seed", type=int, default=0, help="seed of random guidance")
     plan.set_defaults(run=plan_command)

@@ -13,6 +13,7 @@ import pytest
 from sgkit.cli import main
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.learning.planners import agenda
+from sgkit.learning.training import shipped_model
 from sgkit.pddl.writer import write_domain, write_problem
 
 DATA = Path(__file__).resolve().parent.parent / "sgkit" / "data" / "blocks"
@@ -258,6 +259,34 @@ def test_guided_plan_with_a_corrupt_checkpoint_is_exit_2(capsys, tmp_path):
     code, _, err = run(capsys, "plan", DOMAIN, DEMO, "--guidance", "gnn",
                        "--model", str(checkpoint))
     assert code == 2 and str(checkpoint) in one_line_error(err)
+
+
+def test_the_shipped_action_baselines_plan_from_the_command_line(capsys, tmp_path):
+    problem = tmp_path / "twenty.pddl"
+    problem.write_text(write_problem(generate(20, 5, seed=7)))
+    model = str(shipped_model("gnn-ag-blocks-b"))
+    code, out, _ = run(capsys, "plan", DOMAIN, str(problem), "--guidance", "ag",
+                       "--model", model, "--json")
+    result = json.loads(out)
+    assert code == 0 and result["solved"] and PLAN_KEYS <= set(result)
+    assert 0 < result["operators_used"] < result["operators_total"]
+    plan = tmp_path / "plan.txt"
+    plan.write_text("\n".join(result["plan"]))
+    assert run(capsys, "validate", DOMAIN, str(problem), str(plan))[0] == 0
+    # The policy has no search: solved or not, it answers, with a reason.
+    code, out, _ = run(capsys, "plan", DOMAIN, str(problem), "--guidance", "policy",
+                       "--model", str(shipped_model("policy-blocks-b")), "--json")
+    result = json.loads(out)
+    assert code == (0 if result["solved"] else 1)
+    assert result["reason"] in ("solved", "stuck", "horizon")
+    # A checkpoint of the other kind, or an object scorer, is refused in one line.
+    code, _, err = run(capsys, "plan", DOMAIN, str(problem), "--guidance", "policy",
+                       "--model", model)
+    assert code == 2 and "'grounding' checkpoint" in one_line_error(err)
+    object_scorer = str(shipped_model("ploi-blocks-b"))
+    code, _, err = run(capsys, "plan", DOMAIN, str(problem), "--guidance", "ag",
+                       "--model", object_scorer)
+    assert code == 2 and object_scorer in one_line_error(err)
 
 
 def test_train_parses_its_own_options(capsys):

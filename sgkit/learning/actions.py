@@ -514,3 +514,28 @@ def _best(model: ActionModel, domain: Domain, problem: Problem, task: Task, stat
     logits = model.logits(graph, [op for op, _ in options])
     result.inference_time += time.perf_counter() - start
     return int(torch.argmax(logits))
+
+
+def action_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None,
+                gamma: float = 0.9, timeout: float | None = None,
+                strategy: str = DEFAULT_SEARCH,
+                heuristic: str = DEFAULT_HEURISTIC) -> ActionResult:
+    """``sgkit plan --guidance ag|policy --model CKPT``: the checkpoint's baseline on a problem.
+
+    ``ag`` runs :func:`action_grounding` (``gamma`` its decay), ``policy``
+    :func:`follow_policy`; the checkpoint must be of that kind, else a one-line ValueError.
+    """
+    kinds = {"ag": GROUNDING, "policy": POLICY}
+    if guidance not in kinds:
+        raise ValueError(f"unknown action guidance '{guidance}': choose one of "
+                         f"{', '.join(kinds)}")
+    if model_path is None:
+        raise ValueError(f"guidance '{guidance}' needs a trained model (--model CKPT)")
+    model = ActionModel.load(model_path, domain)
+    if model.kind != kinds[guidance]:
+        raise ValueError(f"{model_path}: a '{model.kind}' checkpoint, not the "
+                         f"'{kinds[guidance]}' one guidance '{guidance}' needs")
+    if guidance == "ag":
+        return action_grounding(domain, problem, model.operator_scores, gamma, timeout,
+                                strategy, heuristic)
+    return follow_policy(domain, problem, model, timeout=timeout)
