@@ -130,18 +130,26 @@ def read_task(task: BenchTask) -> tuple[Domain, Problem]:
     return domain, load_problem(task.problem, domain)
 
 
+def ask(planner: Planner, domain: Path, problem: Path, folder: Path, timeout: float,
+        memory_mb: int) -> tuple[Answer, float]:
+    """``planner``'s answer on two PDDL files, run in ``folder`` under the limits, and the
+    wall-clock seconds it took (preparing its files included)."""
+    start = time.perf_counter()
+    files = planner.prepare(domain, problem, folder)
+    done = execute(planner.command(*files), folder, timeout, memory_mb)
+    wall = time.perf_counter() - start
+    return (Answer("timeout") if done is None else planner.answer(done)), wall
+
+
 def run_one(run: Run) -> Record:
     """Run, time and judge one planner on one task; never raises for a planner's fault."""
     with tempfile.TemporaryDirectory(prefix="sgkit-bench-") as name:
-        folder = Path(name)
         start = time.perf_counter()
         try:
-            files = run.planner.prepare(Path(run.task.domain), Path(run.task.problem), folder)
-            done = execute(run.planner.command(*files), folder, run.timeout, run.memory_mb)
+            answer, wall = ask(run.planner, Path(run.task.domain), Path(run.task.problem),
+                               Path(name), run.timeout, run.memory_mb)
         except OSError as error:
             return record(run, Answer("error", note=str(error)), time.perf_counter() - start)
-        wall = time.perf_counter() - start
-        answer = Answer("timeout") if done is None else run.planner.answer(done)
     return record(run, answer, wall)
 
 
@@ -202,12 +210,8 @@ def solve_with_peer(planner: Planner, domain: Domain, problem: Problem,
         folder = Path(name)
         (folder / "domain.pddl").write_text(write_domain(domain))
         (folder / "problem.pddl").write_text(write_problem(problem))
-        files = planner.prepare(folder / "domain.pddl", folder / "problem.pddl", folder)
-        start = time.perf_counter()
-        limit = 3600.0 if timeout is None else timeout
-        done = execute(planner.command(*files), folder, limit, memory_mb)
-        wall = time.perf_counter() - start
-        answer = Answer("timeout") if done is None else planner.answer(done)
+        answer, wall = ask(planner, folder / "domain.pddl", folder / "problem.pddl", folder,
+                           3600.0 if timeout is None else timeout, memory_mb)
     result = PlanResult(False, reason=answer.reason, search_time=wall,
                         expanded=answer.expansions or 0)
     if answer.plan is None:

@@ -54,7 +54,6 @@ from ..grounding.task import Operator, State
 from ..pddl import Domain, Problem
 from ..pddl.model import Atom
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_task
-from ..search.result import PlanResult
 from ..validate import validate_plan
 from .graphs import ObjectGraph, Vocabulary, disjoint_union, goal_variables, object_graph
 from .models import PLOIGNN, mlp
@@ -421,32 +420,14 @@ def action_grounding(domain: Domain, problem: Problem, scorer: OperatorScorer,
         left = None if deadline is None else deadline - time.perf_counter()
         found = solve_task(replace(task, operators=kept, statistics={}), strategy, heuristic,
                            timeout=left)
-        _count(result, found, kept, threshold)
-        if found.solved and validate_plan(domain, problem, found.actions).valid:
-            result.solved, result.reason, result.plan = True, "solved", found.plan
+        result.add_attempt(found, threshold)
+        result.operators_used = len(kept)
+        result.kept = frozenset(a for op in kept for a in op.args)   # objects: the kept
+        result.objects_used = len(result.kept)                       # operators' arguments
+        if result.accept(found, domain, problem, complete=len(kept) == len(task.operators)):
             break
-        if found.solved:
-            result.invalid_plans += 1
-            result.reason = "failed"
-        else:           # "unsolvable" is proven only for the whole task
-            complete = len(kept) == len(task.operators)
-            result.reason = found.reason if complete or found.reason != "unsolvable" else "failed"
     result.total_time = time.perf_counter() - start
     return result
-
-
-def _count(result: ActionResult, found: PlanResult, kept: list[Operator], threshold: float) -> None:
-    """Add one search's work to ``result``; the objects used are the kept operators'."""
-    result.iterations += 1
-    result.thresholds.append(threshold)
-    result.operators_used = len(kept)
-    result.kept = frozenset(a for op in kept for a in op.args)
-    result.objects_used = len(result.kept)
-    result.expanded += found.expanded
-    result.generated += found.generated
-    result.evaluated += found.evaluated
-    result.search_time += found.search_time
-    result.peak_frontier = max(result.peak_frontier, found.peak_frontier)
 
 
 def default_horizon(task: Task) -> int:

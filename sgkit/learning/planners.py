@@ -81,6 +81,33 @@ class GuidedResult(PlanResult):
     thresholds: list[float] = field(default_factory=list)
     kept: frozenset[str] = frozenset()
 
+    def add_attempt(self, found: PlanResult, threshold: float) -> None:
+        """Book one planning attempt at ``threshold``: its search's counters and times."""
+        self.iterations += 1
+        self.thresholds.append(threshold)
+        for counter in ("expanded", "generated", "evaluated", "search_time", "ground_time"):
+            setattr(self, counter, getattr(self, counter) + getattr(found, counter))
+        self.peak_frontier = max(self.peak_frontier, found.peak_frontier)
+
+    def accept(self, found: PlanResult, domain: Domain, problem: Problem,
+               complete: bool) -> bool:
+        """Take the attempt's plan if it is valid on the full ``problem``; True if taken.
+
+        Otherwise ``reason`` says why not. An attempt that left something out
+        (``complete`` False) proves nothing by finding no plan, so its "unsolvable" is
+        "failed"; a plan the full problem rejects counts as an invalid plan ("failed").
+        """
+        if not found.solved:
+            self.reason = found.reason if found.reason != "unsolvable" or complete else "failed"
+            return False
+        if not validate_plan(domain, problem, found.actions).valid:
+            self.invalid_plans += 1
+            self.reason = "failed"
+            return False
+        self.solved, self.reason = True, "solved"
+        self.plan, self.steps = found.plan, found.steps
+        return True
+
 
 # --- keeping what kept objects need ---------------------------------------------------------
 
@@ -151,32 +178,11 @@ class _Attempts:
         reduced = self.problem.restrict(keep, self.domain)
         remaining = None if self.deadline is None else self.deadline - time.perf_counter()
         found = self.solver(self.domain, reduced, remaining)
-        self._count(found, reduced, threshold)
-        if not found.solved:
-            complete = len(reduced.objects) == len(self.problem.objects)
-            self.result.reason = (found.reason if found.reason != "unsolvable" or complete
-                                  else "failed")
-            return False
-        if not validate_plan(self.domain, self.problem, found.actions).valid:
-            self.result.invalid_plans += 1
-            self.result.reason = "failed"
-            return False
-        self.result.solved, self.result.reason = True, "solved"
-        self.result.plan, self.result.steps = found.plan, found.steps
-        return True
-
-    def _count(self, found: PlanResult, reduced: Problem, threshold: float) -> None:
-        result = self.result
-        result.iterations += 1
-        result.thresholds.append(threshold)
-        result.objects_used = len(reduced.objects)
-        result.kept = frozenset(o.name for o in reduced.objects)
-        result.expanded += found.expanded
-        result.generated += found.generated
-        result.evaluated += found.evaluated
-        result.search_time += found.search_time
-        result.ground_time += found.ground_time
-        result.peak_frontier = max(result.peak_frontier, found.peak_frontier)
+        self.result.add_attempt(found, threshold)
+        self.result.objects_used = len(reduced.objects)
+        self.result.kept = frozenset(o.name for o in reduced.objects)
+        complete = len(reduced.objects) == len(self.problem.objects)
+        return self.result.accept(found, self.domain, self.problem, complete)
 
 
 # --- the planners ----------------------------------------------------------------------------
