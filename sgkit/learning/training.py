@@ -36,6 +36,7 @@ from torch import nn
 from torch.nn.functional import logsigmoid
 from tqdm import tqdm
 
+from ..paths import data_dir
 from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
 from .graphs import (ObjectGraph, Vocabulary, disjoint_union, goal_variables,
@@ -50,7 +51,7 @@ Item = TypeVar("Item")            # what :func:`fit` trains on: a problem's samp
 Batch = TypeVar("Batch")          # ... and what a group of them becomes for the network
 #: The checkpoints shipped with sgkit (``data/models/`` of the repository, with a README
 #: saying which script made each): what notebooks, tests and experiment scripts load.
-MODELS_DIR = Path(__file__).resolve().parents[2] / "data" / "models"
+MODELS_DIR = data_dir() / "models"
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import json
 from functools import cache
-from pathlib import Path
+from ..paths import data_dir
 
-SCENES_DIR = Path(__file__).resolve().parents[2] / "data" / "sgplan" / "scenes"
+SCENES_DIR = data_dir() / "sgplan" / "scenes"
 
 AFFORDANCES = ("openable", "pickupable", "receptacle_object", "heatable", "coolable",
                "cleanable", "toggleable", "sliceable")
