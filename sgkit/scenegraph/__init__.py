@@ -3,6 +3,8 @@
 ``model``: :class:`SceneGraph`, the building -> room -> place -> receptacle -> object hierarchy
 with its queries. ``catalog``: class affordances, the object-receptacle compatibility table,
 room types and train/test splits. ``rooms``: :func:`load_room` for the 120 imported floor plans.
+``pddl`` and ``taskography``: scene graphs as PDDL problems and back, for SGPlan's rooms and
+for Taskography's Gibson buildings. ``prune``: SCRUB-style pruning.
 
 >>> g = load_room(1)
 >>> g.add_object("apple_1", "Apple", "fridge_1")

@@ -26,6 +26,11 @@ and ``adjacent`` edges, both ways, join rooms that share a door. Every edge also
 Every node has ``layer``, ``cls`` (an AI2-THOR class, a room type, ``Place``, ``Building``),
 ``position`` and ``size`` (``(x, y, z)`` metres, y up as in AI2-THOR, or ``None``) and
 ``affordances`` (a frozenset of names from ``catalog.AFFORDANCES``); loaders add more keys.
+
+Classes come from the AI2-THOR catalog, which says what each affords. A scene from another
+source (Gibson's buildings in Taskography, :mod:`sgkit.scenegraph.taskography`) passes its
+receptacles' and objects' ``affordances`` itself, its classes unchecked, and a receptacle
+then says in ``supports`` whether what it holds is ``in`` or ``on`` it.
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ from collections.abc import Iterable, Iterator
 
 import networkx as nx
 
-from .catalog import affordances_of, check_class, is_receptacle_class, support_relation
+from .catalog import affordances_of, is_receptacle_class, support_relation
 
 LAYERS = ("building", "room", "place", "receptacle", "object")
 ADJACENT = "adjacent"
@@ -87,28 +92,33 @@ class SceneGraph:
                          position, None, frozenset(), attrs)
 
     def add_receptacle(self, name: str, cls: str, place: str, position: Vector | None = None,
-                       size: Vector | None = None, **attrs) -> str:
-        """A receptacle of class ``cls`` (Fridge, CounterTop, ...) reached from ``place``."""
+                       size: Vector | None = None, affordances: frozenset[str] | None = None,
+                       **attrs) -> str:
+        """A receptacle of class ``cls`` (Fridge, CounterTop, ...) reached from ``place``;
+        with ``affordances``, of a class outside the AI2-THOR catalog (module docstring)."""
         self._expect(place, ("place",), "place")
-        if not is_receptacle_class(cls):
+        if affordances is None and not is_receptacle_class(cls):
             raise ValueError(f"{cls!r} is not a receptacle class")
-        return self._add(name, "receptacle", cls, place, "at",
-                         position, size, affordances_of(cls), attrs)
+        return self._add(name, "receptacle", cls, place, "at", position, size,
+                         affordances_of(cls) if affordances is None else affordances, attrs)
 
     def add_object(self, name: str, cls: str, receptacle: str, position: Vector | None = None,
-                   size: Vector | None = None, **attrs) -> str:
+                   size: Vector | None = None, affordances: frozenset[str] | None = None,
+                   **attrs) -> str:
         """An object of class ``cls`` in or on ``receptacle``.
 
         The support may also be a receptacle object (an apple in a bowl) or a place, for what
         stands on the floor and is in no receptacle (a floor lamp). Without a position of its
-        own, an object takes its support's: that is where a robot would look for it.
+        own, an object takes its support's: that is where a robot would look for it. With
+        ``affordances`` the class is not looked up in the AI2-THOR catalog.
         """
-        check_class(cls)
+        if affordances is None:
+            affordances = affordances_of(cls)
         relation = self._support(receptacle)
         if position is None:
             position = self.graph.nodes[receptacle]["position"]
         return self._add(name, "object", cls, receptacle, relation,
-                         position, size, affordances_of(cls), attrs)
+                         position, size, affordances, attrs)
 
     def _support(self, support: str) -> str:
         """The relation of an object to ``support``, or a ValueError if nothing can go there."""
@@ -118,7 +128,7 @@ class SceneGraph:
             return "at"
         if node["layer"] == "object" and "receptacle_object" not in node["affordances"]:
             raise ValueError(f"{support!r} ({node['cls']}) cannot hold other objects")
-        return support_relation(node["cls"])
+        return node.get("supports") or support_relation(node["cls"])
 
     def move(self, obj: str, support: str) -> None:
         """Put object ``obj`` in or on another support (a plan's put action, say)."""

@@ -25,7 +25,8 @@ The rules, applied to a problem's init facts (the scene graph written as PDDL):
    every kept room, so the agent can still get there.
 
 What a domain's facts mean as a scene graph is a :class:`Hierarchy`; sgkit knows those of
-its house domain and of the SGPlan domain. The rules' parts are public (:func:`parents_of`,
+its house domain, of the SGPlan domain and of Taskography's domains (Gibson buildings,
+whose doors join rooms, not places). The rules' parts are public (:func:`parents_of`,
 :func:`needs_of`, :func:`scene_nodes`, :func:`reachable`, :func:`door_paths`,
 :func:`attribute_objects`) because
 PLOI's planners apply rules 2 and 3 to the objects a scorer picks
@@ -54,9 +55,12 @@ class Hierarchy:
 
     ``support``: (predicate, child position, parent position) for each fact that is a tree
     edge (``(in apple_1 fridge_1)``: the fridge supports the apple). ``door``: a binary
-    predicate joining a place of one room to a place of another. ``anchors``: (predicate,
-    kept position, needed position): keeping the first argument requires the second (in
-    SGPlan the robot can only walk to a location through a receptacle standing there).
+    predicate joining a place of one room to a place of another, or ``room_door``, one
+    joining two rooms. ``anchors``: (predicate, kept position, needed position): keeping the
+    first argument requires the second (in SGPlan the robot can only walk to a location
+    through a receptacle standing there; in Taskography a room is entered by its door
+    regions, a region at its entry location, and a goal about a class of items is about
+    every item of that class).
     """
 
     support: tuple[tuple[str, int, int], ...]
@@ -64,6 +68,7 @@ class Hierarchy:
     agent_type: str = "agent"
     door: str | None = None
     anchors: tuple[tuple[str, int, int], ...] = ()
+    room_door: str | None = None
 
 
 HIERARCHIES = {
@@ -75,13 +80,31 @@ HIERARCHIES = {
         support=(("inreceptacle", 0, 1), ("inobject", 0, 1), ("objectatlocation", 0, 1),
                  ("receptacleatlocation", 0, 1), ("atlocation", 0, 1)),
         place_type="location", anchors=(("receptacleatlocation", 1, 0),)),
+    "taskography": Hierarchy(
+        support=(("inreceptacle", 0, 1), ("itematlocation", 0, 1),
+                 ("receptacleatlocation", 0, 1), ("locationinplace", 0, 1),
+                 ("placeinroom", 0, 1), ("atlocation", 0, 1), ("inplace", 0, 1),
+                 ("inroom", 0, 1)),
+        place_type="location", room_door="roomsconnected",
+        anchors=(("roomplace", 1, 0), ("placelocation", 1, 0), ("itemclass", 1, 0),
+                 ("receptacleclass", 1, 0))),
 }
+
+
+def _hierarchy_name(domain: Domain) -> str:
+    """All Taskography domains (``taskographyv2tiny10``, ...) write their scenes alike."""
+    return "taskography" if domain.name.startswith("taskography") else domain.name
+
+
+def writes_scene_graph(domain: Domain) -> bool:
+    """Whether sgkit knows how ``domain``'s init facts write a scene graph."""
+    return _hierarchy_name(domain) in HIERARCHIES
 
 
 def hierarchy_of(domain: Domain) -> Hierarchy:
     """The scene graph reading of ``domain``, or a PDDLError for a domain sgkit cannot prune."""
     try:
-        return HIERARCHIES[domain.name]
+        return HIERARCHIES[_hierarchy_name(domain)]
     except KeyError:
         raise PDDLError(f"pruning knows the scene graphs of the {' and '.join(HIERARCHIES)} "
                         f"domains, not of domain '{domain.name}'") from None
@@ -285,19 +308,12 @@ def door_paths(keep: set[str], agents: set[str], parents: dict[str, list[str]],
     """The door places and rooms between the agents' rooms and every kept room (rule 3).
 
     Rooms are the parents of door places; two rooms are adjacent when a door fact joins
-    their places. A breadth-first search from the agents' rooms finds each kept room's
-    shortest door path; everything on it is kept.
+    their places (or, with ``room_door``, the rooms themselves). A breadth-first search
+    from the agents' rooms finds each kept room's shortest door path; everything on it is
+    kept.
     """
-    if h.door is None:
-        return set()
-    room = {p: parents[p][0] for a in problem.init if a.predicate == h.door
-            for p in a.args if parents.get(p)}
-    doors: dict[str, list[tuple[str, str, str]]] = {}
-    for atom in problem.init:
-        if atom.predicate == h.door and all(p in room for p in atom.args):
-            p, q = atom.args
-            doors.setdefault(room[p], []).append((p, q, room[q]))
-    rooms = set(room.values())
+    doors = _doors(problem, parents, h)
+    rooms = set(doors) | {there for ways in doors.values() for _, _, there in ways}
     start = sorted(rooms & reachable(agents, parents))
     came_from: dict[str, tuple[str, str, str] | None] = {r: None for r in start}
     queue = deque(start)
@@ -315,6 +331,25 @@ def door_paths(keep: set[str], agents: set[str], parents: dict[str, list[str]],
             found |= {here, p, q}
             step = came_from[here]
     return found
+
+
+def _doors(problem: Problem, parents: dict[str, list[str]], h: Hierarchy
+           ) -> dict[str, list[tuple[str, str, str]]]:
+    """Room -> (door node here, door node there, room there) for each way out of it."""
+    doors: dict[str, list[tuple[str, str, str]]] = {}
+    if h.room_door is not None:
+        for atom in problem.init:
+            if atom.predicate == h.room_door:
+                here, there = atom.args
+                doors.setdefault(here, []).append((here, there, there))
+        return doors
+    room = {p: parents[p][0] for a in problem.init if a.predicate == h.door
+            for p in a.args if parents.get(p)}
+    for atom in problem.init:
+        if atom.predicate == h.door and all(p in room for p in atom.args):
+            p, q = atom.args
+            doors.setdefault(room[p], []).append((p, q, room[q]))
+    return doors
 
 
 # --- command -------------------------------------------------------------------------------

@@ -8,7 +8,9 @@ task takes the steps it does. This module draws a :class:`~sgkit.scenegraph.Scen
 * every receptacle is a translucent box at its AI2-THOR position (an object with no
   size of its own gets a default for its class, :data:`SIZES`), every object a small box
   on top of its support (``on``) or inside it (``in``), every place a tile on the floor,
-  the robot a cylinder at its place, and names float above as labels;
+  the robot a cylinder at its place, every room with a size its footprint (a flat tile
+  at its height: a building of several floors shows them stacked), and names float above
+  as labels;
 * :func:`animate_plan` turns the scenes a plan passes through (``plan_scenes`` in
   :mod:`sgkit.scenegraph.pddl`) into a meshcat animation: one keyframe per state, the
   robot gliding from place to place and the objects it carries riding on top of it;
@@ -62,7 +64,7 @@ SIZES: dict[str, Vector] = {
 }
 DEFAULT_SIZES: dict[str, Vector] = {"receptacle": (0.5, 0.5, 0.5), "object": (0.1, 0.1, 0.1)}
 COLOURS = {"receptacle": 0xf28e2b, "object": 0x59a14f, "place": 0xa0a0a0, "agent": 0x4e79a7,
-           "highlight": 0xd62728, "path": 0x4e79a7}
+           "highlight": 0xd62728, "path": 0x4e79a7, "room": 0x4e79a7}
 AGENT_HEIGHT = 0.9           # metres: the AI2-THOR agent's camera height
 AGENT_RADIUS = 0.15
 GAP = 0.06                   # between objects side by side on one support
@@ -94,16 +96,15 @@ def layout(scene: SceneGraph) -> dict[str, Vector]:
         raise ValueError(f"cannot draw {missing[0]!r} in 3D: it has no position (rebuild the "
                          "scene from its room, e.g. plan_scenes(..., room=load_room(n)))")
     centres: dict[str, Vector] = {}
-    for place in scene.nodes("place"):
-        x, _, z = scene[place]["position"]
-        centres[place] = (x, 0.0, z)
+    for place in scene.nodes("place"):          # on its floor: 0 in a room, a storey up
+        centres[place] = tuple(scene[place]["position"])
     for rec in scene.nodes("receptacle"):
         x, y, z = scene[rec]["position"]
         centres[rec] = (x, max(y, box_size(scene, rec)[1] / 2), z)
     agent_at = scene.graph.graph.get(AGENT_AT)
     if agent_at in centres:
-        x, _, z = centres[agent_at]
-        centres["agent"] = (x, AGENT_HEIGHT / 2, z)
+        x, y, z = centres[agent_at]
+        centres["agent"] = (x, y + AGENT_HEIGHT / 2, z)
     for support in scene.nodes("place") + scene.nodes("receptacle"):
         _place_objects(scene, support, centres)
     return centres
@@ -127,7 +128,7 @@ def _base(scene: SceneGraph, support: str, relation: str, centres: dict[str, Vec
     """Where a support's objects go: its centre for ``in``, else the surface they stand on."""
     x, y, z = centres[support]
     if relation == HELD:
-        return (x, AGENT_HEIGHT, z)
+        return (x, y + AGENT_HEIGHT, z)
     if scene.layer_of(support) == "place" or relation == "in":
         return (x, y, z)
     return (x, y + box_size(scene, support)[1] / 2, z)
@@ -261,6 +262,11 @@ def draw_scene(scene: SceneGraph, vis: meshcat.Visualizer | None = None, labels:
     root = vis[ROOT]
     root.delete()
     root.set_transform(tf.translation_matrix(-to_meshcat(_floor_centre(centres.values()))))
+    for room in scene.nodes("room"):
+        if scene[room]["position"] is not None and scene[room]["size"] is not None:
+            width, _, depth = scene[room]["size"]
+            root["rooms"][room].set_object(*_box((width, 0.005, depth), COLOURS["room"], 0.15))
+            root["rooms"][room].set_transform(_at(scene[room]["position"]))
     for place in scene.nodes("place"):
         root["places"][place].set_object(*_box((0.3, 0.01, 0.3), COLOURS["place"], 0.8))
         root["places"][place].set_transform(_at(centres[place]))
