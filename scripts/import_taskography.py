@@ -143,9 +143,9 @@ The PDDL files under `taskography/` are problems of the Taskography benchmark (A
 *Taskography: Evaluating robot task planning over large 3D scene graphs*, CoRL 2021), set in
 buildings of the Gibson 3D Scene Graph database. They are copied unchanged from the public
 repository `{REPOSITORY}` (folder `pddlgym/pddl/`, commit
-`{COMMIT}`), which offers them under the Creative Commons Attribution 4.0
-license: see `taskography/{LICENSE}`. Credit the Taskography authors and that repository wherever these
-files are used or redistributed.
+`{COMMIT}`), which offers them under the Creative Commons
+Attribution 4.0 license: see `taskography/{LICENSE}`. Credit the Taskography authors and
+that repository wherever these files are used or redistributed.
 
 `python scripts/import_taskography.py [--from DIR] [--splits train,test]` writes them, with
 `taskography/index.csv` (domain, split, problem file, Gibson scene, objects, rooms, ground

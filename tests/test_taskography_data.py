@@ -82,7 +82,7 @@ def test_import_is_byte_identical_and_agrees_with_the_committed_index(tmp_path):
                                              f"{MEDIUM}/train/problem1.pddl"]
     assert fresh == [committed[r["problem"]] for r in fresh]
     readme = (first.parent / "README.md").read_text()
-    assert "Creative Commons Attribution 4.0" in readme and "LICENSE-CC-BY" in readme
+    assert "Attribution 4.0 license" in readme and "taskography/LICENSE-CC-BY" in readme
     assert f"| `{TINY}` | 2 | 0 |" in readme
 
 
