@@ -4,5 +4,5 @@
 (thesis 3.2); ``pddlgym`` reads PDDLGym's folders, whose domains list action predicates;
 ``sgplan`` makes the SGPlan benchmark of AI2-THOR rooms (thesis 3.1); ``house`` joins those
 rooms into building-scale houses with Taskography-style tasks (the future work of thesis
-section 5).
+section 5); ``taskography`` loads Taskography's own problems in real Gibson buildings.
 """
