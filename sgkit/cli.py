@@ -135,11 +135,13 @@ def _named_formula(text: str) -> tuple[str, str]:
 # --- sgkit check ---------------------------------------------------------------------------
 
 def check_command(args: argparse.Namespace) -> int:
+    from .pddl import typecheck
     from .pddl.lexer import read_sexpr
     from .pddl.parser import Parser, read_text
 
     parser = Parser(args.domain)
     domain = parser.domain(read_sexpr(read_text(args.domain), args.domain))
+    typecheck.check(domain)
     summary: dict = {"domain": domain.name, "requirements": list(domain.requirements),
                      "types": [t.name for t in domain.types],
                      "predicates": [p.name for p in domain.predicates],

@@ -216,10 +216,14 @@ def test_check_summarises_a_domain_and_a_grounded_problem(capsys):
     assert summary["grounding_time"] >= 0
 
 
-def test_check_of_the_alfworld_domain_parses(capsys, alfred_file):
-    code, out, _ = run(capsys, "check", str(alfred_file), "--json")
-    summary = json.loads(out)
-    assert code == 0 and "gotolocation" in summary["actions"]
+def test_check_of_the_alfworld_domain_names_its_ill_typed_atom(capsys, alfred_file):
+    # ALFWorld's `look` marks a location `checked`, a predicate of receptacles;
+    # unified-planning refuses the file at the same place ("checked(l)" is not well-formed).
+    code, out, err = run(capsys, "check", str(alfred_file), "--json")
+    assert code == 2 and out == ""
+    assert one_line_error(err) == (f"sgkit: {alfred_file}:72:13: ill-typed (checked ?l): "
+                                   "argument 1 of 'checked' is '?l' of type 'location', but "
+                                   "'checked' expects 'receptacle'")
 
 
 # --- the later packages' commands --------------------------------------------------------

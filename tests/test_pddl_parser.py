@@ -11,6 +11,7 @@ from sgkit import PDDLError, UnsupportedFeature
 from sgkit.pddl import (And, Atom, Exists, Forall, ForallEffect, Increase, Literal, Not, Or,
                         TypedName, When, load_domain, load_problem, parse_domain,
                         parse_problem, undeclared_constants, write_domain, write_problem)
+from sgkit.grounding import ground
 from sgkit.pddl.lexer import read_sexpr
 from sgkit.pddl.parser import Parser
 
@@ -229,6 +230,36 @@ def test_undeclared_requirements_warn_and_strict_mode_refuses():
     with pytest.raises(PDDLError, match="does not declare it"):
         parse_domain(text, strict=True)
     assert parse_domain(BLOCKS, strict=True).name == "b"
+
+
+# IPC logistics00 (2000) declares `(in ?obj ?obj)`; this is a small domain of the same kind.
+REPEATED = """(define (domain lift) (:requirements :strips)
+  (:predicates (box ?obj) (in ?obj ?obj) (at ?obj ?loc))
+  (:action load :parameters (?b ?t ?l)
+     :precondition (and (box ?b) (at ?b ?l) (at ?t ?l))
+     :effect (and (in ?b ?t) (not (at ?b ?l)))))"""
+
+
+def test_a_declaration_may_repeat_a_parameter_name_with_a_warning():
+    parser = Parser("lift.pddl")
+    domain = parser.domain(read_sexpr(REPEATED, "lift.pddl"))
+    assert domain.predicate("in").arity == 2
+    assert parser.warnings == ["lift.pddl:2:36: warning: repeated name '?obj' in the "
+                               "parameters of 'in' (a declaration only counts its arguments)"]
+    assert parse_domain(write_domain(domain)) == domain
+    problem = parse_problem("""(define (problem p) (:domain lift) (:objects b t l)
+        (:init (box b) (at b l) (at t l)) (:goal (in b t)))""", domain)
+    assert ground(domain, problem).operators
+
+
+@pytest.mark.parametrize("old, new, line, column", [
+    ("(?b ?t ?l)", "(?b ?t ?b)", 3, 36),                                # action parameters
+    ("(at ?t ?l))", "(exists (?x ?x) (at ?x ?l)))", 4, 57),           # a quantifier
+])
+def test_names_that_bind_must_still_be_distinct(old, new, line, column):
+    with pytest.raises(PDDLError, match="duplicate name") as caught:
+        parse_domain(REPEATED.replace(old, new), file="lift.pddl")
+    assert (caught.value.line, caught.value.column) == (line, column)
 
 
 def test_comments_case_and_commas_are_read_like_fast_downward():

@@ -13,7 +13,8 @@ import re
 from dataclasses import replace
 from pathlib import Path
 
-from ..pddl import And, Atom, Domain, Formula, Not, Or, Problem, load_problem, parse_domain
+from ..pddl import (And, Atom, Domain, Formula, Not, Or, Problem, load_problem, parse_domain,
+                    typecheck)
 from ..pddl.model import Exists, Forall, Imply
 from ..pddl.parser import read_text
 
@@ -55,9 +56,11 @@ def load_domain(path: str | Path) -> tuple[Domain, Domain]:
 
 
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
-    """A PDDLGym domain and problem ready for a classical planner."""
+    """A PDDLGym domain and problem ready for a classical planner, type-checked together
+    (:mod:`sgkit.pddl.typecheck`: a located PDDLError at the first ill-typed atom)."""
     written, stripped = load_domain(domain_path)
     problem = load_problem(problem_path, written)
+    typecheck.check(written, problem)
     removed = {p.name for p in written.predicates} - {p.name for p in stripped.predicates}
     return stripped, replace(problem, init=tuple(a for a in problem.init
                                                  if a.predicate not in removed))

@@ -35,10 +35,15 @@ def is_variable(term: str) -> bool:
 
 @dataclass(frozen=True)
 class Atom:
-    """``(predicate t1 ... tn)``; the predicate ``=`` is equality."""
+    """``(predicate t1 ... tn)``; the predicate ``=`` is equality.
+
+    ``at`` is where the parser read it, (file, line, column), so that checks made after
+    parsing (:mod:`sgkit.pddl.typecheck`) can point at it; it takes no part in equality.
+    """
 
     predicate: str
     args: tuple[str, ...] = ()
+    at: tuple[str | None, int, int] | None = field(default=None, compare=False, repr=False)
 
     def __str__(self) -> str:
         return "(" + " ".join((self.predicate,) + self.args) + ")"

@@ -6,10 +6,14 @@ it reads, it checks what a planner would otherwise trip over much later: unknown
 types, variables and objects, wrong arities and duplicate names. Each check raises a
 :class:`~sgkit.errors.PDDLError` naming file, line and column.
 
+Argument *types* are not checked here but by :mod:`sgkit.pddl.typecheck`, once domain and
+problem are both known; every atom keeps its place in the file (``Atom.at``) for that check.
+
 Two leniencies match Fast Downward's, because real files rely on them:
 
-* argument *types* of atoms are not checked (``alfred.pddl`` applies ``checked`` to
-  locations and agents although it declares it for receptacles);
+* a predicate or function *declaration* may repeat a parameter name (IPC logistics00
+  declares ``(in ?obj ?obj)``): names there only count arguments, so it is a warning; the
+  parameters of actions and quantifiers, which bind names, must be distinct;
 * a name in an action body that is not a declared constant (``alfred.pddl``'s
   ``SinkBasinType``) is accepted in the domain and must be declared by each problem; see
   :func:`undeclared_constants`.
@@ -99,6 +103,10 @@ class Parser:
 
     # --- errors and small readers --------------------------------------------------------
 
+    def where(self, node: Symbol | SList) -> tuple[str | None, int, int]:
+        """The (file, line, column) an atom keeps for later checks (``Atom.at``)."""
+        return self.file, node.line, node.column
+
     def error(self, message: str, at: Symbol | SList | None = None) -> PDDLError:
         return PDDLError(message, self.file, getattr(at, "line", None), getattr(at, "column", None))
 
@@ -130,12 +138,19 @@ class Parser:
         message = f"uses {requirement} but does not declare it in :requirements"
         if self.strict:
             raise self.error(message, at)
+        self.warn(message, at)
+
+    def warn(self, message: str, at: Symbol | SList) -> None:
         self.warnings.append(f"{self.file or '<string>'}:{at.line}:{at.column}: warning: {message}")
 
     # --- typed lists -----------------------------------------------------------------
 
-    def typed_list(self, items: list, what: str, allow_variables: bool) -> tuple[TypedName, ...]:
-        """``a b - t c - (either t1 t2) d`` as TypedNames; untyped names are objects."""
+    def typed_list(self, items: list, what: str, allow_variables: bool,
+                   distinct: bool = True) -> tuple[TypedName, ...]:
+        """``a b - t c - (either t1 t2) d`` as TypedNames; untyped names are objects.
+
+        A repeated name is an error, or only a warning when not ``distinct`` (declarations).
+        """
         result: list[TypedName] = []
         pending: list[Symbol] = []
         index = 0
@@ -158,7 +173,7 @@ class Parser:
             pending.append(name)
             index += 1
         result += [TypedName(str(name)) for name in pending]
-        self.no_duplicates([r.name for r in result], items, what)
+        self.no_duplicates([r.name for r in result], items, what, warn=not distinct)
         return tuple(result)
 
     def type_reference(self, node: Symbol | SList) -> tuple[str, ...]:
@@ -175,12 +190,16 @@ class Parser:
                 raise self.error(f"unknown type '{name}'", at)
         return names
 
-    def no_duplicates(self, names: list[str], nodes: list, what: str) -> None:
+    def no_duplicates(self, names: list[str], nodes: list, what: str, warn: bool = False) -> None:
         seen: set[str] = set()
         for name in names:
-            if name in seen:
-                at = next((n for n in nodes if isinstance(n, Symbol) and n == name), None)
-                raise self.error(f"duplicate name '{name}' in the {what}", at)
+            if name in seen:        # point at the second occurrence, the repetition
+                same = [n for n in nodes if isinstance(n, Symbol) and n == name]
+                at = same[1] if len(same) > 1 else next(iter(same), None)
+                if not warn:
+                    raise self.error(f"duplicate name '{name}' in the {what}", at)
+                self.warn(f"repeated name '{name}' in the {what} (a declaration only counts "
+                          "its arguments)", at)
             seen.add(name)
 
     # --- formulas --------------------------------------------------------------------
@@ -201,14 +220,14 @@ class Parser:
             self.need(":equality", node)
             if len(args) != 2:
                 raise self.error(f"'=' takes 2 arguments, got {len(args)}", node)
-            return Atom("=", args)
+            return Atom("=", args, at=self.where(node))
         predicate = self.predicates.get(name)
         if predicate is None:
             raise self.error(f"unknown predicate '{name}'", name)
         if predicate.arity != len(args):
             raise self.error(f"wrong arity: '{name}' takes {predicate.arity} argument(s), "
                              f"got {len(args)}", name)
-        return Atom(str(name), args)
+        return Atom(str(name), args, at=self.where(node))
 
     def formula(self, node: Symbol | SList, scope: _Scope) -> Formula:
         node = self.slist(node, "a formula")
@@ -301,7 +320,7 @@ class Parser:
         if len(args) != len(function.parameters):
             raise self.error(f"wrong arity: '{name}' takes {len(function.parameters)} "
                              f"argument(s), got {len(args)}", name)
-        return Increase(Atom(str(name), args))
+        return Increase(Atom(str(name), args, at=self.where(amount)))
 
     # --- the domain ------------------------------------------------------------------
 
@@ -378,7 +397,7 @@ class Parser:
             if name in self.predicates:
                 raise self.error(f"duplicate predicate '{name}'", name)
             predicate = Predicate(str(name), self.typed_list(item[1:], f"parameters of '{name}'",
-                                                             allow_variables=True))
+                                                             allow_variables=True, distinct=False))
             self.predicates[name] = predicate
             result.append(predicate)
         return tuple(result)
@@ -393,7 +412,7 @@ class Parser:
             if name in self.functions:
                 raise self.error(f"duplicate function '{name}'", name)
             function = Function(str(name), self.typed_list(item[1:], f"parameters of '{name}'",
-                                                           allow_variables=True))
+                                                           allow_variables=True, distinct=False))
             self.functions[name] = function
             result.append(function)
             index += 1
@@ -520,7 +539,7 @@ class Parser:
                              f"argument(s), got {len(args)}", name)
         value = self.symbol(item[2], "a number")
         try:
-            return Atom(str(name), args), float(value)
+            return Atom(str(name), args, at=self.where(term)), float(value)
         except ValueError:
             raise self.error(f"expected a number but found '{value}'", value) from None
 
