@@ -34,6 +34,17 @@ def alfred_file() -> Path:
     return ALFRED
 
 
+def read_strictly(domain: str | Path, problem: str | Path | None = None):
+    """The task as unified-planning's PDDL reader sees it, or the reader's exception.
+
+    unified-planning checks argument types strictly (it refuses "'openable(box_1)' is not
+    well-formed"), so PDDL that sgkit writes is read with it to show other tools accept it.
+    """
+    from unified_planning.io import PDDLReader
+
+    return PDDLReader().parse_problem(str(domain), None if problem is None else str(problem))
+
+
 def load_benchmark(name: str) -> ModuleType:
     """``benchmarks/<name>.py`` as a module, registered in ``sys.modules`` before it runs:
     the dataclasses of a script loaded from a path look their module up by name."""

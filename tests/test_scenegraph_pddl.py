@@ -59,8 +59,11 @@ def test_the_vocabulary_matches_the_domain():
     changed = {fe.literal.atom.predicate for a in domain.actions
                for fe in flatten_effect(a.effect)[0]}
     assert FLUENTS == changed
-    predicates = {p.name for p in domain.predicates}
-    assert set(STATIC_AFFORDANCES) <= predicates - changed
+    predicates = {p.name: p for p in domain.predicates}
+    for layer, pddl_type in (("receptacle", "receptacle"), ("object", "item")):
+        for name in STATIC_AFFORDANCES[layer]:       # static, and typed for the layer's nodes
+            assert name in predicates and name not in changed
+            assert [p.types for p in predicates[name].parameters] == [(pddl_type,)]
     assert set(STATES.values()) <= changed
 
 

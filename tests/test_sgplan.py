@@ -12,9 +12,11 @@ import hashlib
 import random
 from collections import Counter
 from dataclasses import replace
+from multiprocessing import Pool
 from pathlib import Path
 
 import pytest
+from conftest import read_strictly
 
 from sgkit.cli import main
 from sgkit.domains.sgplan import (SPLITS, TASK_COUNTS, TASK_TYPES, check_tasks,
@@ -26,7 +28,7 @@ from sgkit.domains.sgplan.generate import task_keys
 from sgkit.domains.sgplan.scenes import MAX_COPIES
 from sgkit.domains.sgplan.tasks import goal
 from sgkit.grounding import ground
-from sgkit.pddl import parse_problem, write_problem
+from sgkit.pddl import load_domain, load_problem, parse_problem, write_problem
 from sgkit.pddl.model import Increase
 from sgkit.planner import solve
 from sgkit.scenegraph import (floor_plans, receptacles_for, room_type_of, split_of,
@@ -258,6 +260,41 @@ def test_the_cli_check_flag_plans_every_task(tmp_path, capsys):
     assert code == 0 and "27 of 27 tasks solved with valid plans" in out
 
 
+def strict_reading(folder: Path, problem_file: str) -> str | None:
+    """None if unified-planning reads the task as sgkit does (same objects, same initial
+    facts), else what went wrong."""
+    try:
+        read = read_strictly(folder / "domain.pddl", folder / problem_file)
+    except Exception as error:           # the reader's own error types (UPTypeError, ...)
+        return f"{problem_file}: {type(error).__name__}: {error}"
+    domain = load_domain(folder / "domain.pddl")
+    problem = load_problem(folder / problem_file, domain)
+    if (len(read.all_objects), len(read.explicit_initial_values)) != \
+            (len(problem.objects) + len(domain.constants), len(problem.init)):
+        return f"{problem_file}: unified-planning reads other objects or facts"
+    return None
+
+
+def test_unified_planning_reads_a_task_of_every_split_and_type(tmp_path):
+    specs = write_tasks(tmp_path, seed=0, limit=1)
+    assert len({(s.split, s.task_type) for s in specs}) == len(specs) == 27
+    assert [strict_reading(tmp_path, s.problem_file) for s in specs] == [None] * 27
+
+
+def test_the_generator_refuses_an_ill_typed_task(sample, monkeypatch):
+    from sgkit.domains.sgplan import generate
+    from sgkit.pddl import Atom
+
+    spec = sample[0]
+    problem = task_problem(spec)
+    wrong = replace(problem, init=problem.init + (Atom("openable", ("robot",)),))
+    monkeypatch.setattr(generate, "task_problem", lambda _: wrong)
+    with pytest.raises(ValueError, match=r"ill-typed \(openable robot\): argument 1 of "
+                                         r"'openable' is 'robot' of type 'agent', but "
+                                         r"'openable' expects 'receptacle'"):
+        generate._render((0, spec.split, spec.task_type, 0))
+
+
 def test_the_cli_rejects_a_bad_limit(capsys):
     with pytest.raises(SystemExit) as error:
         main(["sgplan", "generate", "--limit", "0"])
@@ -285,3 +322,16 @@ def test_all_tasks_follow_table_2_and_the_split_rules(everything):
 def test_all_tasks_are_well_posed_and_solved_with_valid_plans(everything):
     checks = check_tasks(everything, jobs=2)
     assert [(c.id, c.issues) for c in checks if not c.ok] == []
+
+
+def _strict_reading(arguments: tuple[Path, str]) -> str | None:
+    return strict_reading(*arguments)
+
+
+@pytest.mark.slow
+def test_unified_planning_reads_all_tasks(tmp_path):
+    specs = write_tasks(tmp_path, seed=0, jobs=2)
+    with Pool(2) as pool:
+        problems = pool.map(_strict_reading, [(tmp_path, s.problem_file) for s in specs],
+                            chunksize=20)
+    assert len(problems) == 7080 and [p for p in problems if p] == []

@@ -33,9 +33,14 @@ AGENT_AT = "agent_at"          # graph attribute: the place where the robot stan
 HELD = "held"                  # relation of a held object to the robot's place
 LOCATION = "location"
 
-# Affordances the domain tests with a static predicate of the same name.
-STATIC_AFFORDANCES = ("openable", "pickupable", "cleanable", "heatable", "coolable",
-                      "toggleable", "sliceable")
+# Affordances the domain tests with a static predicate of the same name, by the layer whose
+# nodes the predicate is declared for: Table 4 opens receptacles (Openable(r)) and handles
+# objects (Pickupable(o), Heatable(o), ...). A Box is openable in AI2-THOR, but no action
+# opens an item, and ``(openable box_1)`` would not be well-typed (``openable`` takes a
+# receptacle), so a node states only the affordances of its own layer.
+STATIC_AFFORDANCES = {"receptacle": ("openable",),
+                      "object": ("pickupable", "cleanable", "heatable", "coolable",
+                                 "toggleable", "sliceable")}
 # Node state name -> the unary fluent of the domain that says it.
 STATES = {"opened": "opened", "checked": "checked", "examined": "examined",
           "clean": "isclean", "hot": "ishot", "cool": "iscool", "on": "ison",
@@ -124,7 +129,8 @@ def hold(scene: SceneGraph, item: str) -> None:
 
 def _affordance_atoms(scene: SceneGraph, node: str) -> list[Atom]:
     affordances = scene[node]["affordances"]
-    return [Atom(a, (node,)) for a in STATIC_AFFORDANCES if a in affordances]
+    return [Atom(a, (node,)) for a in STATIC_AFFORDANCES[scene.layer_of(node)]
+            if a in affordances]
 
 
 def _support_atoms(scene: SceneGraph, item: str) -> list[Atom]:

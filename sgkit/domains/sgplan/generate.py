@@ -21,7 +21,9 @@ experiments about 30% of test-unseen were unsolvable) is built in by :func:`~.ta
 and checked twice: :func:`well_posed` (cheap, run for every
 task written: every goal class has an object, the goal is false at the start) and
 :func:`check_task` (sgkit's planner solves the task and its plan validates), which
-``sgkit sgplan generate --check`` and the slow tests run on all tasks.
+``sgkit sgplan generate --check`` and the slow tests run on all tasks. Every task written
+is also type-checked (:mod:`sgkit.pddl.typecheck`), so that strict readers such as
+unified-planning's accept it as well as Fast Downward does.
 """
 
 from __future__ import annotations
@@ -37,7 +39,8 @@ from multiprocessing import Pool
 from pathlib import Path
 from typing import Callable, Iterable, Iterator, TypeVar
 
-from ...pddl import Domain, Problem, write_problem
+from ...errors import PDDLError
+from ...pddl import Domain, Problem, typecheck, write_problem
 from ...pddl.model import (And, Exists, Forall, Formula, Imply, Not, Or, TypedName,
                            goal_objects)
 from ...scenegraph import SceneGraph, room_type_of
@@ -200,12 +203,16 @@ def _quantified(formula: Formula) -> list[TypedName]:
 # --- files ---------------------------------------------------------------------------------
 
 def _render(key: tuple[int, str, str, int]) -> tuple[TaskSpec, str]:
-    """One task's spec and problem text; a ValueError if it is not well posed."""
+    """One task's spec and problem text; a ValueError if it is not well posed or typed."""
     spec = make_spec(*key)
     problem = task_problem(spec)
     issues = well_posed(sgplan_domain(), problem)
     if issues:
         raise ValueError(f"task {spec.id} is ill-posed: {'; '.join(issues)}")
+    try:
+        typecheck.check(sgplan_domain(), problem)
+    except PDDLError as error:
+        raise ValueError(f"task {spec.id}: {error.message}") from None
     return spec, write_problem(problem)
 
 
