@@ -119,7 +119,7 @@ def test_build_house_names_items_per_house_and_rooms_by_role():
 
 def test_the_domain_is_hierarchical():
     domain = house_domain()
-    assert [a.name for a in domain.actions] == ["go-to-place", "cross-door", "pick", "place"]
+    assert [a.name for a in domain.actions] == ["go-to-place", "cross-door", "pick", "put"]
     assert {p.name for p in domain.predicates} >= {"place-in", "receptacle-at", "door",
                                                    "agent-in", "agent-at", "in", "free",
                                                    "in-slot"}

@@ -65,8 +65,9 @@
     :precondition (and (agent-at ?a ?p) (receptacle-at ?c ?p) (in ?i ?c) (free ?s))
     :effect (and (not (in ?i ?c)) (not (free ?s)) (in-slot ?i ?s)))
 
-  ; Put a carried item into a receptacle whose class can hold the item's class.
-  (:action place
+  ; Put a carried item into a receptacle whose class can hold the item's class. (Not named
+  ; `place`: that is a type, and unified-planning refuses a type and an action of one name.)
+  (:action put
     :parameters (?a - agent ?i - item ?c - receptacle ?p - place ?s - slot
                  ?ot - otype ?rt - rtype)
     :precondition (and (agent-at ?a ?p) (receptacle-at ?c ?p) (in-slot ?i ?s)
