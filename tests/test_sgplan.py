@@ -295,6 +295,16 @@ def test_the_generator_refuses_an_ill_typed_task(sample, monkeypatch):
         generate._render((0, spec.split, spec.task_type, 0))
 
 
+def test_a_cached_task_folder_from_an_older_generator_is_not_current(tmp_path):
+    from sgkit.domains.sgplan.generate import _current
+
+    specs = write_tasks(tmp_path, seed=0, limit=1)
+    assert _current(tmp_path, seed=0) and not _current(tmp_path, seed=1)
+    first = tmp_path / specs[0].problem_file
+    first.write_text(first.read_text().replace("(:init", "(:init (openable robot)"))
+    assert not _current(tmp_path, seed=0)
+
+
 def test_the_cli_rejects_a_bad_limit(capsys):
     with pytest.raises(SystemExit) as error:
         main(["sgplan", "generate", "--limit", "0"])

@@ -255,11 +255,21 @@ def read_index(folder: str | Path) -> list[dict[str, str]]:
 
 
 def task_folder(seed: int = 0, jobs: int = 1, progress: bool = True) -> Path:
-    """The folder of the full task set for ``seed``, generated on first use (a minute or so)."""
+    """The folder of the full task set for ``seed``, generated on first use (a minute or so),
+    and again when the generator has changed since (see :func:`_current`)."""
     folder = CACHE_DIR / f"seed-{seed}"
-    if not (folder / INDEX).is_file():
+    if not (folder / INDEX).is_file() or not _current(folder, seed):
         write_tasks(folder, seed, jobs=jobs, progress=progress)
     return folder
+
+
+def _current(folder: Path, seed: int) -> bool:
+    """Whether a cached folder holds what this generator writes, judged by the domain and
+    the first task (folders written before issue 11 stated ``(openable box_1)`` there)."""
+    spec, text = _render((seed, *task_keys(1)[0]))
+    problem = folder / spec.problem_file
+    return ((folder / "domain.pddl").read_text() == domain_text()
+            and problem.is_file() and problem.read_text() == text)
 
 
 # --- checking ------------------------------------------------------------------------------
