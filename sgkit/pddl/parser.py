@@ -105,7 +105,7 @@ class Parser:
 
     def where(self, node: Symbol | SList) -> tuple[str | None, int, int]:
         """The (file, line, column) an atom keeps for later checks (``Atom.at``)."""
-        return self.file, node.line, node.column
+        return (self.file, *node.lines.position(node.offset))
 
     def error(self, message: str, at: Symbol | SList | None = None) -> PDDLError:
         return PDDLError(message, self.file, getattr(at, "line", None), getattr(at, "column", None))
