@@ -37,8 +37,18 @@ def check(domain: Domain, problem: Problem | None = None) -> None:
         names |= {o.name: o.types for o in problem.objects}
     signatures = {p.name: p.parameters for p in domain.predicates + domain.functions}
     supertypes = domain.supertypes()
+    known: set[tuple[Types, Types]] = set()         # (argument, parameter) types that fit
     for atom, variables in atoms(domain, problem):
-        _check_atom(atom, signatures, {**names, **variables}, supertypes)
+        parameters = signatures.get(atom.predicate)
+        if parameters is None:                      # '=': any two objects may be compared
+            continue
+        for index, (arg, parameter) in enumerate(zip(atom.args, parameters), start=1):
+            types = variables.get(arg) or names.get(arg, (ROOT_TYPE,))
+            if (types, parameter.types) in known:
+                continue
+            if not fits(types, parameter.types, supertypes):
+                raise _ill_typed(atom, index, types, parameter.types)
+            known.add((types, parameter.types))
 
 
 def atoms(domain: Domain, problem: Problem | None) -> Iterator[tuple[Atom, dict[str, Types]]]:
@@ -60,18 +70,11 @@ def fits(types: Types, expected: Types, supertypes: dict[str, Types]) -> bool:
     return all(set(supertypes.get(t, (t, ROOT_TYPE))) & set(expected) for t in types)
 
 
-def _check_atom(atom: Atom, signatures: dict[str, tuple[TypedName, ...]],
-                names: dict[str, Types], supertypes: dict[str, Types]) -> None:
-    parameters = signatures.get(atom.predicate)
-    if parameters is None:                  # '=': any two objects may be compared
-        return
-    for index, (arg, parameter) in enumerate(zip(atom.args, parameters), start=1):
-        types = names.get(arg, (ROOT_TYPE,))
-        if not fits(types, parameter.types, supertypes):
-            file, line, column = atom.at or (None, None, None)
-            raise PDDLError(f"ill-typed {atom}: argument {index} of '{atom.predicate}' is "
-                            f"'{arg}' of type {_name(types)}, but '{atom.predicate}' expects "
-                            f"{_name(parameter.types)}", file, line, column)
+def _ill_typed(atom: Atom, index: int, types: Types, expected: Types) -> PDDLError:
+    file, line, column = atom.at or (None, None, None)
+    return PDDLError(f"ill-typed {atom}: argument {index} of '{atom.predicate}' is "
+                     f"'{atom.args[index - 1]}' of type {_name(types)}, but '{atom.predicate}' "
+                     f"expects {_name(expected)}", file, line, column)
 
 
 def _name(types: Types) -> str:
