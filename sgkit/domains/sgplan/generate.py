@@ -21,7 +21,9 @@ experiments about 30% of test-unseen were unsolvable) is built in by :func:`~.ta
 and checked twice: :func:`well_posed` (cheap, run for every
 task written: every goal class has an object, the goal is false at the start) and
 :func:`check_task` (sgkit's planner solves the task and its plan validates), which
-``sgkit sgplan generate --check`` and the slow tests run on all tasks.
+``sgkit sgplan generate --check`` and the slow tests run on all tasks. Every task written
+is also type-checked (:mod:`sgkit.pddl.typecheck`), so that strict readers such as
+unified-planning's accept it as well as Fast Downward does.
 """
 
 from __future__ import annotations
@@ -37,7 +39,8 @@ from multiprocessing import Pool
 from pathlib import Path
 from typing import Callable, Iterable, Iterator, TypeVar
 
-from ...pddl import Domain, Problem, write_problem
+from ...errors import PDDLError
+from ...pddl import Domain, Problem, typecheck, write_problem
 from ...pddl.model import (And, Exists, Forall, Formula, Imply, Not, Or, TypedName,
                            goal_objects)
 from ...scenegraph import SceneGraph, room_type_of
@@ -200,12 +203,16 @@ def _quantified(formula: Formula) -> list[TypedName]:
 # --- files ---------------------------------------------------------------------------------
 
 def _render(key: tuple[int, str, str, int]) -> tuple[TaskSpec, str]:
-    """One task's spec and problem text; a ValueError if it is not well posed."""
+    """One task's spec and problem text; a ValueError if it is not well posed or typed."""
     spec = make_spec(*key)
     problem = task_problem(spec)
     issues = well_posed(sgplan_domain(), problem)
     if issues:
         raise ValueError(f"task {spec.id} is ill-posed: {'; '.join(issues)}")
+    try:
+        typecheck.check(sgplan_domain(), problem)
+    except PDDLError as error:
+        raise ValueError(f"task {spec.id}: {error.message}") from None
     return spec, write_problem(problem)
 
 
@@ -248,11 +255,21 @@ def read_index(folder: str | Path) -> list[dict[str, str]]:
 
 
 def task_folder(seed: int = 0, jobs: int = 1, progress: bool = True) -> Path:
-    """The folder of the full task set for ``seed``, generated on first use (a minute or so)."""
+    """The folder of the full task set for ``seed``, generated on first use (a minute or so),
+    and again when the generator has changed since (see :func:`_current`)."""
     folder = CACHE_DIR / f"seed-{seed}"
-    if not (folder / INDEX).is_file():
+    if not (folder / INDEX).is_file() or not _current(folder, seed):
         write_tasks(folder, seed, jobs=jobs, progress=progress)
     return folder
+
+
+def _current(folder: Path, seed: int) -> bool:
+    """Whether a cached folder holds what this generator writes, judged by the domain and
+    the first task (folders written before issue 11 stated ``(openable box_1)`` there)."""
+    spec, text = _render((seed, *task_keys(1)[0]))
+    problem = folder / spec.problem_file
+    return ((folder / "domain.pddl").read_text() == domain_text()
+            and problem.is_file() and problem.read_text() == text)
 
 
 # --- checking ------------------------------------------------------------------------------
