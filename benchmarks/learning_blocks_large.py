@@ -30,18 +30,32 @@ problems under the same time limit, every plan validated on the full problem
 The shipped PLOI model, ``data/models/ploi-blocks-a.pt`` (Table 7 and Figure 19), learns
 PLOI's own labels: greedy sufficient sets run to the end (thesis 3.2.3, steps 1-5).
 
+**Table 7 on the thesis's own problems.** The thesis's Table 7 rows are PDDLGym's
+``manyblockssmallpiles`` test problems (:func:`sgkit.learning.suites.ploi_suite`: their
+object counts are the table's). Their domain has a ``handfull`` fact suite a's lacks, so
+they have their own checkpoint, ``data/models/ploi-manyblockssmallpiles.pt``: the same
+labels, config and seed, trained on PDDLGym's 40 training problems (13-34 blocks). Its
+section has the plain planner, random guidance, PLOI and Fast Downward (plain, and planning
+PLOI's reduced problems), with the thesis's times for the same problems beside.
+``--pddlgym-only`` runs that section alone (with ``--train``: trains only its checkpoint)
+and puts it into the existing report in place of the old one, the rest left as it was.
+
 Usage::
 
     .venv/bin/python benchmarks/learning_blocks_large.py --train   # label, train, measure
     .venv/bin/python benchmarks/learning_blocks_large.py           # measure shipped models
     .venv/bin/python benchmarks/learning_blocks_large.py --quick --out /tmp/x   # smoke test
+    .venv/bin/python benchmarks/learning_blocks_large.py --pddlgym-only [--train]
 
 ``--quick`` runs everything on two seeded problems of 40 and 45 blocks, K in (25, 55), with
-the shipped models (or, with ``--train``, models trained for 5 epochs on 8 problems).
+the shipped models (or, with ``--train``, models trained for 5 epochs on 8 problems); its
+PDDLGym section plans two of PDDLGym's training problems instead of the test ones.
 ``--train`` writes the three checkpoints to ``--models`` (default ``data/models/``) with a
-fixed seed and ``results/learning_blocks_large-training.csv``; the measurement writes
+fixed seed and ``results/learning_blocks_large-training.csv`` (the PDDLGym checkpoint:
+``results/learning_blocks_large-pddlgym-training.csv``); the measurement writes
 ``learning_blocks_large.md``, ``figures/learning_blocks_large-*.png`` and
-``results/learning_blocks_large.csv`` under ``--out`` (default ``benchmarks/``).
+``results/learning_blocks_large.csv`` (the PDDLGym section's rows:
+``results/learning_blocks_large-pddlgym.csv``) under ``--out`` (default ``benchmarks/``).
 """
 
 from __future__ import annotations
@@ -69,7 +83,7 @@ from sgkit.learning import experiments, thesis_numbers  # noqa: E402
 from sgkit.learning.guidance import Scorer, label_scorer, random_scorer  # noqa: E402
 from sgkit.learning.labels import (THESIS_PROBLEM_SIZE, plan_objects,  # noqa: E402
                                    sufficient_objects, top_share_target)
-from sgkit.learning.suites import Suite, blocks_suite  # noqa: E402
+from sgkit.learning.suites import PLOI_SUITE, Suite, blocks_suite, ploi_suite  # noqa: E402
 from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
 from sgkit.pddl import Domain, Problem  # noqa: E402
 from sgkit.pddl.model import goal_objects  # noqa: E402
@@ -106,6 +120,9 @@ CHECKPOINTS = (
     Checkpoint("ploi-blocks-a-top100", 100, "Trained with Top 100 Objects"),
     Checkpoint("ploi-blocks-a-top50", 50, "Trained with Top 50 Objects"),
 )
+PDDLGYM_CHECKPOINT = Checkpoint(f"ploi-{PLOI_SUITE}", None, "PLOI")
+PDDLGYM_NAME = f"{NAME}-pddlgym"      # its results/ and figures/ files
+PDDLGYM_HEADING = f"## Table 7 on PDDLGym's {PLOI_SUITE}: the thesis's own problems"
 
 
 def suite(quick: bool) -> Suite:
@@ -117,6 +134,13 @@ def suite(quick: bool) -> Suite:
     test = tuple(replace(generate(n, goal, seed=QUICK_SEED + n), name=f"quick-{n}")
                  for n, goal in ((40, 10), (45, 12)))
     return Suite(data.name, data.domain, data.train[:8], test)
+
+
+def pddlgym_suite(quick: bool) -> Suite:
+    """PDDLGym's ``manyblockssmallpiles``; ``--quick`` trains on 8 of its training problems
+    and plans two others (of 23 and 18 blocks), where random guidance takes milliseconds."""
+    data = ploi_suite()
+    return replace(data, train=data.train[:8], test=data.train[8:10]) if quick else data
 
 
 # --- training ---------------------------------------------------------------------------------
@@ -141,16 +165,22 @@ def train_checkpoint(data: Suite, checkpoint: Checkpoint, config: TrainConfig) -
                    "load_start": load, "load_end": os.getloadavg()[0]}
 
 
-def train_all(data: Suite, models: Path, out: Path, quick: bool) -> None:
-    """Train and save every checkpoint; their costs go to results/<name>-training.csv."""
+def train_all(data: Suite, checkpoints: tuple[Checkpoint, ...], models: Path, record: Path,
+              quick: bool) -> None:
+    """Train and save ``checkpoints`` on ``data``; their costs go to the CSV ``record``."""
     config = replace(CONFIG, epochs=5) if quick else CONFIG
     rows = []
-    for checkpoint in tqdm(CHECKPOINTS, desc="training"):
+    for checkpoint in tqdm(checkpoints, desc="training"):
         model, costs = train_checkpoint(data, checkpoint, config)
         model.save(models / f"{checkpoint.name}.pt")
         rows.append(costs)
-    (out / "results").mkdir(parents=True, exist_ok=True)
-    pd.DataFrame(rows).to_csv(out / "results" / f"{NAME}-training.csv", index=False)
+    pd.DataFrame(rows).to_csv(record, index=False)
+
+
+def load_models(checkpoints: tuple[Checkpoint, ...], folder: Path,
+                domain: Domain) -> dict[str, TrainedModel]:
+    """The checkpoints, by name; a one-line ValueError if one is missing or does not fit."""
+    return {c.name: TrainedModel.load(folder / f"{c.name}.pt", domain) for c in checkpoints}
 
 
 # --- the methods ------------------------------------------------------------------------------
@@ -175,21 +205,32 @@ def oracle_scorer(data: Suite, timeout: float) -> Scorer:
     return lambda domain, problem: label_scorer(labels[problem.name])(domain, problem)
 
 
-def median_run(methods: dict[str, experiments.Method], data: Suite, timeout: float,
-               repeat: int) -> pd.DataFrame:
-    """:func:`experiments.run` ``repeat`` times; per method and problem, the run of median
-    wall-clock time (the upper one of an even count), with ``repeats`` saying how many.
+def table7_methods(ploi: Scorer, oracle: Scorer | None, peers: bool
+                   ) -> dict[str, experiments.Method]:
+    """Table 7's rows: plain planner, random guidance, PLOI, the oracle (if given); with
+    ``peers``, Fast Downward plain and planning PLOI's (and the oracle's) reduced problems."""
+    def incremental(scorer: Scorer, **options) -> experiments.Method:
+        return experiments.guided(scorer, "incremental", gamma=GAMMA, **options)
 
-    The machine is shared: one run of a 0.3 s method can take three times as long when a
-    neighbour's job starts. Every repetition does the same work (the methods are
-    deterministic), so the median keeps the measurement and drops the interference.
-    """
-    runs = pd.concat([experiments.run(methods, data.domain, data.test, timeout)
-                      for _ in range(repeat)], ignore_index=True)
-    runs["position"] = runs.index % (len(runs) // repeat)     # the same in every run
-    rank = runs.groupby("position")["time_s"].rank(method="first")
-    picked = runs[rank == repeat // 2 + 1].sort_values("position")
-    return picked.drop(columns="position").assign(repeats=repeat).reset_index(drop=True)
+    methods = {"plain": experiments.plain(), "random": incremental(random_scorer(SEED)),
+               "PLOI": incremental(ploi)}
+    if oracle is not None:
+        methods[ORACLE] = incremental(oracle)
+    if peers:
+        fd = experiments.peer(PEER)
+        methods |= {FD_PLAIN: fd, FD_PLOI: incremental(ploi, solver=fd)}
+        if oracle is not None:
+            methods[FD_ORACLE] = incremental(oracle, solver=fd)
+    return methods
+
+
+def measure_pddlgym(data: Suite, model: TrainedModel, timeout: float, repeat: int,
+                    peers: bool) -> pd.DataFrame:
+    """Table 7's rows on PDDLGym's problems, each the median of ``repeat`` runs."""
+    rows = experiments.median_run(table7_methods(model.scores, None, peers), data.domain,
+                                  data.test, timeout, repeat)
+    rows.insert(0, "experiment", "pddlgym")
+    return rows
 
 
 def measure(data: Suite, models: dict[str, TrainedModel], ks: tuple[int, ...],
@@ -199,16 +240,7 @@ def measure(data: Suite, models: dict[str, TrainedModel], ks: tuple[int, ...],
     Table 7 also has Fast Downward's rows: plain, and planning PLOI's and the oracle's
     reduced problems."""
     ploi, oracle = models["ploi-blocks-a"].scores, oracle_scorer(data, timeout)
-    table7 = {"plain": experiments.plain(),
-              "random": experiments.guided(random_scorer(SEED), "incremental", gamma=GAMMA),
-              "PLOI": experiments.guided(ploi, "incremental", gamma=GAMMA),
-              ORACLE: experiments.guided(oracle, "incremental", gamma=GAMMA)}
-    if peers:
-        fd = experiments.peer(PEER)
-        table7 |= {FD_PLAIN: fd,
-                   FD_PLOI: experiments.guided(ploi, "incremental", gamma=GAMMA, solver=fd),
-                   FD_ORACLE: experiments.guided(oracle, "incremental", gamma=GAMMA,
-                                                 solver=fd)}
+    table7 = table7_methods(ploi, oracle, peers)
     table8 = {c.row: experiments.guided(models[c.name].scores, "incremental", gamma=GAMMA)
               for c in CHECKPOINTS if c.top is not None}
     figure19 = {f"top-{k} {name}": top_k_total(scorer, k) for k in ks
@@ -216,7 +248,7 @@ def measure(data: Suite, models: dict[str, TrainedModel], ks: tuple[int, ...],
     frames = []
     for experiment, methods, times in (("table7", table7, repeat), ("table8", table8, repeat),
                                        ("figure19", figure19, 1)):
-        frame = median_run(methods, data, timeout, times)
+        frame = experiments.median_run(methods, data.domain, data.test, timeout, times)
         frame.insert(0, "experiment", experiment)
         frames.append(frame)
     rows = pd.concat(frames, ignore_index=True)
@@ -253,8 +285,11 @@ def per_problem(rows: pd.DataFrame, methods: list[str], thesis: dict[str, dict[s
 
 
 def with_cpu(rows: pd.DataFrame) -> pd.DataFrame:
-    """:func:`experiments.summary` with the mean CPU time beside the mean wall-clock time."""
+    """:func:`experiments.summary` with the plans the validator accepted on the full
+    problem, and the mean CPU time beside the mean wall-clock time."""
     summary = experiments.summary(rows)
+    summary.insert(summary.columns.get_loc("solved") + 1, "valid plans",
+                   rows["valid"].eq(True).groupby(rows["method"], sort=False).sum())
     summary.insert(summary.columns.get_loc("time std (s)") + 1, "CPU mean (s)",
                    rows.groupby("method", sort=False)["cpu_s"].mean())
     return summary
@@ -282,22 +317,42 @@ def where_time_goes(rows: pd.DataFrame) -> pd.DataFrame:
     return table
 
 
-def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
-    """Issue 5's targets for PLOI, checked against this run: text and the ratios."""
+def ratios(summary: pd.DataFrame) -> pd.DataFrame:
+    """Each method's mean time (wall-clock and CPU) and how many times PLOI's it is."""
     mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
-    ratios = pd.DataFrame({"mean time (s)": mean, "PLOI is faster by": mean / mean["PLOI"],
-                           "mean CPU time (s)": cpu, "PLOI is faster by (CPU)": cpu / cpu["PLOI"]})
-    ratios.index.name = "method"
+    table = pd.DataFrame({"mean time (s)": mean, "PLOI is faster by": mean / mean["PLOI"],
+                          "mean CPU time (s)": cpu, "PLOI is faster by (CPU)": cpu / cpu["PLOI"]})
+    table.index.name = "method"
+    return table
+
+
+def ploi_checks(summary: pd.DataFrame) -> list[tuple[str, bool, str]]:
+    """The targets both Table 7 sections share: PLOI solves all, under 0.5 s a problem,
+    20x faster than random guidance; as (target, met, measured)."""
+    mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
     solved, problems = int(summary.loc["PLOI", "solved"]), int(summary.loc["PLOI", "problems"])
-    checks = [
-        ("PLOI solves every problem (10/10)", solved == problems,
+    return [
+        (f"PLOI solves every problem ({problems}/{problems})", solved == problems,
          f"{solved}/{problems}"),
         ("mean time per problem < 0.5 s", mean["PLOI"] < 0.5, f"{mean['PLOI']:.3f} s"),
-        (">= 20x faster than the plain planner", mean["plain"] / mean["PLOI"] >= 20,
-         f"{mean['plain'] / mean['PLOI']:.1f}x (CPU time: {cpu['plain'] / cpu['PLOI']:.1f}x)"),
         (">= 20x faster than random guidance", mean["random"] / mean["PLOI"] >= 20,
          f"{mean['random'] / mean['PLOI']:.1f}x (CPU time: {cpu['random'] / cpu['PLOI']:.1f}x)"),
     ]
+
+
+def check_table(title: str, checks: list[tuple[str, bool, str]]) -> str:
+    lines = [f"| {title} | measured | met |", "|---|---|---|"]
+    return "\n".join(lines + [f"| {name} | {value} | {'yes' if ok else 'no'} |"
+                              for name, ok, value in checks])
+
+
+def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
+    """Issue 5's targets for PLOI, checked against this run: text and the ratios."""
+    mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
+    checks = ploi_checks(summary)
+    checks.insert(2, (">= 20x faster than the plain planner", mean["plain"] / mean["PLOI"] >= 20,
+                      f"{mean['plain'] / mean['PLOI']:.1f}x "
+                      f"(CPU time: {cpu['plain'] / cpu['PLOI']:.1f}x)"))
     if FD_PLAIN in mean.index:
         checks.append(("beside the issue: >= 20x faster than plain FD, the thesis's "
                        "baseline", mean[FD_PLAIN] / mean["PLOI"] >= 20,
@@ -306,9 +361,7 @@ def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
                        "than plain FD",
                        mean[FD_PLAIN] / mean[FD_PLOI] >= 20,
                        f"{mean[FD_PLAIN] / mean[FD_PLOI]:.1f}x"))
-    lines = ["| target (issue 5) | measured | met |", "|---|---|---|"]
-    lines += [f"| {name} | {value} | {'yes' if ok else 'no'} |" for name, ok, value in checks]
-    return "\n".join(lines), ratios
+    return check_table("target (issue 5)", checks), ratios(summary)
 
 
 def findings(rows: pd.DataFrame) -> str:
@@ -367,7 +420,7 @@ def thesis_ratio(row: str | None) -> float:
 def training_section(path: Path) -> str:
     if not path.is_file():
         return ("No training record next to this report: the models were trained by an "
-                f"earlier `--train` run (`results/{NAME}-training.csv`).")
+                f"earlier `--train` run (`results/{path.name}`).")
     frame = pd.read_csv(path).set_index("model")
     return markdown(frame)
 
@@ -378,12 +431,109 @@ def thesis_table(table: dict[str, dict[str, float]]) -> pd.DataFrame:
     return frame
 
 
+def run_line(args: argparse.Namespace, loads: tuple[tuple[float, ...], tuple[float, ...]],
+             elapsed: float, rows: pd.DataFrame, run: str = "Run",
+             timed: str = "Each time") -> str:
+    """Command, date, machine, load at start and end, run time, repeats: a run's header
+    (``run`` names the run's length, ``timed`` the times that are medians)."""
+    command = "python benchmarks/learning_blocks_large.py " + shlex.join(args.argv)
+    return (f"Command: `{command.strip()}`  \n"
+            f"Date: {datetime.now():%Y-%m-%d %H:%M}  \n"
+            f"Machine: {machine()}, torch on one thread  \n"
+            f"Load average (1, 5, 15 min) at start: {', '.join(f'{x:.2f}' for x in loads[0])}; "
+            f"at end: {', '.join(f'{x:.2f}' for x in loads[1])}  \n"
+            f"{run}: {elapsed:.0f} s. Time limit per method and problem: "
+            f"{args.timeout:.0f} s. {timed} is the median of "
+            f"{int(rows['repeats'].max())} run(s) of the method on the problem.")
+
+
+def same_problems(rows: pd.DataFrame) -> bool:
+    """Whether the problems' object counts are thesis Table 7's ten rows, one to one."""
+    ours = sorted(rows.groupby("problem")["objects_total"].first())
+    theirs = sorted(int(name.split()[0]) for name in thesis_numbers.TABLE_7
+                    if name[0].isdigit())
+    return ours == theirs
+
+
+def pddlgym_section(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
+                    loads: tuple[tuple[float, ...], tuple[float, ...]], elapsed: float) -> str:
+    """Table 7 on PDDLGym's manyblockssmallpiles: its heading, run, tables and checks."""
+    summary = with_cpu(rows)
+    checks = ploi_checks(summary)
+    valid, solved = int(summary["valid plans"].sum()), int(summary["solved"].sum())
+    checks.append(("every plan valid on the full problem (all methods)", valid == solved,
+                   f"{valid} of {solved}"))
+    if FD_PLAIN in summary.index:
+        fd, ploi = summary["time mean (s)"][FD_PLAIN], summary["time mean (s)"]["PLOI"]
+        checks.append(("beside the issue: >= 20x faster than plain FD", fd / ploi >= 20,
+                       f"{fd / ploi:.1f}x"))
+    methods = list(rows["method"].unique())
+    save_figure(table_7_times(rows, [m for m in methods if m != FD_PLOI]).figure,
+                out / "figures" / f"{PDDLGYM_NAME}-table7.png")
+    matched = same_problems(rows)
+    mean = summary["time mean (s)"]
+    return "\n\n".join([
+        PDDLGYM_HEADING,
+        run_line(args, loads, elapsed, rows),
+        (f"Problems: PDDLGym's `{PLOI_SUITE}_test` (problem40-49, 112-152 blocks, goals "
+         "naming 11-25), read by `sgkit.learning.suites.ploi_suite()`. "
+         if not args.quick else
+         f"Problems: `--quick`: two of PDDLGym's `{PLOI_SUITE}` training problems (a "
+         "smoke test). ")
+        + f"PLOI's model: `{PDDLGYM_CHECKPOINT.name}.pt`, trained on the suite's "
+        "training problems (40 of 13-34 blocks; `--quick --train`: 8, 5 epochs) with suite "
+        "a's labels, config and seed (below). "
+        "Every time is wall-clock around the whole method, inference and every planning "
+        "attempt included; every plan is replayed on the full problem by "
+        "`sgkit.validate` (column *valid plans*). "
+        + ("The thesis's columns are its times for these same problems: their object "
+           "counts match its ten rows one to one. The two problems of 136 objects are "
+           "set beside its two rows of 136 in file order (problem41, then problem45), "
+           "which the thesis does not give."
+           if matched else
+           "These problems are not the thesis's (their object counts differ): its columns "
+           "are set beside by rank of size, only their shape compares."),
+        markdown(per_problem(rows, methods, thesis_numbers.TABLE_7,
+                             ["Random Guidance", "PLOI"])),
+        markdown(summary),
+        f"Random guidance / PLOI in this run: {mean['random'] / mean['PLOI']:.1f}x; the "
+        f"thesis's: {thesis_ratio('Mean'):.1f}x from its mean row, "
+        f"{thesis_ratio(None):.1f}x from its ten times. PLOI's mean: {mean['PLOI']:.3f} s "
+        f"(thesis: {thesis_numbers.TABLE_7['Mean']['PLOI']:.3f} s).",
+        markdown(ratios(summary)),
+        check_table(f"target (issue 11, {PLOI_SUITE})", checks),
+        "Where the time goes (means per problem; *other* is restricting, validating, "
+        "Python):",
+        markdown(where_time_goes(rows)),
+        f"![Table 7 on {PLOI_SUITE}](figures/{PDDLGYM_NAME}-table7.png)",
+        f"Training of `{PDDLGYM_CHECKPOINT.name}.pt`:",
+        training_section(out / "results" / f"{PDDLGYM_NAME}-training.csv"),
+    ])
+
+
+def with_section(page: str, section: str) -> str:
+    """``page`` (a report written earlier) with its PDDLGym section replaced by ``section``,
+    or, if it has none, ``section`` put before Figure 19's; the rest stays as it was."""
+    if not page:
+        return f"# PLOI on large Blocks problems: thesis Table 7\n\n{section}\n"
+    start = page.find(PDDLGYM_HEADING)
+    if start >= 0:
+        end = page.find("\n\n## ", start)
+        return page[:start] + section + (page[end:] if end >= 0 else "\n")
+    before = page.find("## Figure 19")
+    if before >= 0:
+        return page[:before] + section + "\n\n" + page[before:]
+    return page.rstrip("\n") + "\n\n" + section + "\n"
+
+
 def report(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
-           loads: tuple[tuple[float, ...], tuple[float, ...]], elapsed: float) -> str:
+           loads: tuple[tuple[float, ...], tuple[float, ...]], elapsed: float,
+           pddlgym: str) -> str:
+    """The whole report; ``pddlgym`` is :func:`pddlgym_section`'s text (or empty)."""
     table7_rows = rows[rows["experiment"] == "table7"]
     table8_rows = rows[rows["experiment"] == "table8"]
     summary7, summary8 = with_cpu(table7_rows), with_cpu(table8_rows)
-    checks, ratios = targets(summary7)
+    checks, speedups = targets(summary7)
     rates = experiments.top_k_success(rows)
     save_figure(figure_19(rows).figure, out / "figures" / f"{NAME}-figure19.png")
     plotted = [m for m in ("plain", "random", "PLOI", FD_PLAIN, FD_PLOI)
@@ -391,17 +541,9 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
     save_figure(table_7_times(table7_rows, plotted).figure,
                 out / "figures" / f"{NAME}-table7.png")
     top8 = [c.row for c in CHECKPOINTS if c.top is not None]
-    command = "python benchmarks/learning_blocks_large.py " + shlex.join(args.argv)
     return "\n\n".join([
         "# PLOI on large Blocks problems: thesis Table 7, Figure 19, Table 8",
-        f"Command: `{command.strip()}`  \n"
-        f"Date: {datetime.now():%Y-%m-%d %H:%M}  \n"
-        f"Machine: {machine()}, torch on one thread  \n"
-        f"Load average (1, 5, 15 min) at start: {', '.join(f'{x:.2f}' for x in loads[0])}; "
-        f"at end: {', '.join(f'{x:.2f}' for x in loads[1])}  \n"
-        f"Whole run: {elapsed:.0f} s. Time limit per method and problem: "
-        f"{args.timeout:.0f} s. Tables 7 and 8: each time is the median of "
-        f"{int(rows['repeats'].max())} run(s) of the method on the problem.",
+        run_line(args, loads, elapsed, rows, "Whole run", "Tables 7 and 8: each time"),
         ("Problems: `--quick`: two seeded problems of 40 and 45 blocks (a smoke test). "
          if args.quick else
          "Problems: `blocks_suite(\"a\")`, test split (110-155 blocks, goals over 20-25). ")
@@ -416,13 +558,14 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
         f"{thesis_ratio('Mean'):.1f}x from its mean row, {thesis_ratio(None):.1f}x from "
         "its ten times (its mean row says 20.503 s for random guidance where its times "
         "average 30.50 s).",
-        markdown(ratios),
+        markdown(speedups),
         checks,
         findings(table7_rows),
         "Where the time goes (means per problem; *other* is restricting, validating, "
         "Python):",
         markdown(where_time_goes(table7_rows)),
         "![Table 7](figures/" + f"{NAME}-table7.png)",
+        *([pddlgym] if pddlgym else []),
         "## Figure 19: success rate with the top K objects",
         "One planning attempt with the K best-scoring objects, the goal's objects counted "
         "in K (they are always kept, so K below the goal's 17-20 objects is not tried).",
@@ -451,6 +594,9 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--train", action="store_true", help="label and train the models first")
     parser.add_argument("--quick", action="store_true",
                         help="2 test problems, 2 values of K (a smoke test)")
+    parser.add_argument("--pddlgym-only", action="store_true",
+                        help=f"only Table 7 on PDDLGym's {PLOI_SUITE} (and, with --train, "
+                        "only its checkpoint), put into the existing report")
     parser.add_argument("--timeout", type=float, default=60.0,
                         help="seconds per method and problem (default 60)")
     parser.add_argument("--repeat", type=int, default=None,
@@ -466,30 +612,61 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
     return args
 
 
+def run_suite_a(args: argparse.Namespace, repeat: int, peers: bool) -> pd.DataFrame:
+    """Suite a's experiments (Tables 7 and 8, Figure 19), training first with ``--train``;
+    their rows, also written to results/<name>.csv. A ValueError if a model is missing."""
+    data = suite(args.quick)
+    if args.train:
+        train_all(data, CHECKPOINTS, args.models,
+                  args.out / "results" / f"{NAME}-training.csv", args.quick)
+    models = load_models(CHECKPOINTS, args.models, data.domain)
+    rows = measure(data, models, QUICK_KS if args.quick else KS, args.timeout, repeat, peers)
+    rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
+    return rows
+
+
+def run_pddlgym(args: argparse.Namespace, repeat: int, peers: bool) -> str:
+    """Table 7 on PDDLGym's problems, training first with ``--train``; its report section
+    (its rows go to results/<name>-pddlgym.csv). FileNotFoundError without PDDLGym's
+    files, ValueError if the model is missing."""
+    start_load, start = os.getloadavg(), time.perf_counter()
+    data = pddlgym_suite(args.quick)
+    if args.train:
+        train_all(data, (PDDLGYM_CHECKPOINT,), args.models,
+                  args.out / "results" / f"{PDDLGYM_NAME}-training.csv", args.quick)
+    model = load_models((PDDLGYM_CHECKPOINT,), args.models, data.domain)[PDDLGYM_CHECKPOINT.name]
+    rows = measure_pddlgym(data, model, args.timeout, repeat, peers)
+    rows.to_csv(args.out / "results" / f"{PDDLGYM_NAME}.csv", index=False)
+    loads = (start_load, os.getloadavg())
+    return pddlgym_section(args, rows, args.out, loads, time.perf_counter() - start)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse(argv)
     for folder in (args.out / "figures", args.out / "results", args.models):
         folder.mkdir(parents=True, exist_ok=True)
     start_load, start = os.getloadavg(), time.perf_counter()
-    data = suite(args.quick)
-    if args.train:
-        train_all(data, args.models, args.out, args.quick)
-    try:
-        models = {c.name: TrainedModel.load(args.models / f"{c.name}.pt", data.domain)
-                  for c in CHECKPOINTS}
-    except ValueError as error:
-        print(f"{error} (run with --train to make it)", file=sys.stderr)
-        return 2
     repeat = args.repeat or (1 if args.quick else 3)
     peers = args.fd and experiments.peer_missing(PEER) is None
     if args.fd and not peers:
         print(f"note: no Fast Downward rows: {experiments.peer_missing(PEER)}", file=sys.stderr)
-    rows = measure(data, models, QUICK_KS if args.quick else KS, args.timeout, repeat, peers)
-    rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
-    loads = (start_load, os.getloadavg())
-    text = report(args, rows, args.out, loads, time.perf_counter() - start)
-    (args.out / f"{NAME}.md").write_text(text)
-    print(f"wrote {args.out / f'{NAME}.md'}")
+    page = args.out / f"{NAME}.md"
+    try:
+        rows = None if args.pddlgym_only else run_suite_a(args, repeat, peers)
+        section = run_pddlgym(args, repeat, peers)
+    except ValueError as error:
+        print(f"{error} (run with --train to make it)", file=sys.stderr)
+        return 2
+    except FileNotFoundError as error:
+        print(f"{error} (PDDLGym's files: scripts/fetch_test_data.py)", file=sys.stderr)
+        return 2
+    if rows is None:
+        text = with_section(page.read_text() if page.is_file() else "", section)
+    else:
+        loads = (start_load, os.getloadavg())
+        text = report(args, rows, args.out, loads, time.perf_counter() - start, section)
+    page.write_text(text)
+    print(f"wrote {page}")
     return 0
 
 

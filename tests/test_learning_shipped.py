@@ -1,10 +1,12 @@
-"""The shipped PLOI checkpoints of suite a (data/models/ploi-blocks-a*.pt) work, and can be remade.
+"""The shipped PLOI checkpoints of Table 7 and 8 (data/models/ploi-blocks-a*.pt, and
+ploi-manyblockssmallpiles.pt for PDDLGym's own problems) work, and can be remade.
 
 Notebooks and ``sgkit plan --guidance gnn`` use these files, so they must load, know the
-Blocks domain and guide PLOI's incremental planner to a valid plan on every problem of the
-large test split (110-155 blocks). ``benchmarks/learning_blocks_large.py --train`` made them;
-retraining with its config must give a model as good as the shipped one. Solved counts and
-object counts are asserted, never times: speed is what the benchmark reports.
+Blocks domain and guide PLOI's incremental planner to a valid plan on the large test
+problems (110-155 blocks). ``benchmarks/learning_blocks_large.py --train`` made them;
+retraining with its config must give a model as good as the shipped one (for the PDDLGym
+checkpoint: the same file, byte for byte). Solved counts and object counts are asserted,
+never times: speed is what the benchmark reports.
 """
 
 from __future__ import annotations
@@ -12,10 +14,12 @@ from __future__ import annotations
 import csv
 
 import pytest
+import torch
 
 from sgkit.learning.planners import incremental
-from sgkit.learning.suites import blocks_suite
+from sgkit.learning.suites import blocks_suite, ploi_suite
 from sgkit.learning.training import TrainedModel, shipped_model
+from sgkit.validate import validate_plan
 
 
 @pytest.fixture(scope="module")
@@ -26,6 +30,11 @@ def script(benchmark_script):
 @pytest.fixture(scope="module")
 def suite_a():
     return blocks_suite("a")
+
+
+@pytest.fixture(scope="module")
+def manyblocks(pddlgym_dir):
+    return ploi_suite(pddlgym_dir)
 
 
 def evaluate(model: TrainedModel, suite) -> list:
@@ -49,6 +58,50 @@ def test_shipped_ploi_solves_the_large_test_suite(suite_a):
     assert [r.solved for r in results] == [True] * 10
     for problem, result in zip(suite_a.test, results):
         assert result.objects_used < len(problem.objects) / 2, problem.name
+
+
+def test_suite_a_model_refuses_pddlgyms_blocks_so_it_has_its_own(manyblocks):
+    with pytest.raises(ValueError, match="unknown predicate handfull/0"):
+        TrainedModel.load(shipped_model("ploi-blocks-a"), manyblocks.domain)
+
+
+def test_shipped_manyblockssmallpiles_model_plans_a_test_problem(script, manyblocks):
+    name = script.PDDLGYM_CHECKPOINT.name
+    assert name == "ploi-manyblockssmallpiles"
+    model = TrainedModel.load(shipped_model(name), manyblocks.domain)
+    assert model.config == script.CONFIG
+    problem = min(manyblocks.test, key=lambda p: len(p.objects))      # problem47
+    assert (problem.name, len(problem.objects)) == ("manyblockssmallpiles-problem47", 112)
+    result = incremental(manyblocks.domain, problem,
+                         model.scores(manyblocks.domain, problem), 0.9, timeout=60.0)
+    assert result.solved
+    assert validate_plan(manyblocks.domain, problem, result.actions).valid
+    assert result.objects_used < len(problem.objects) / 2
+
+
+@pytest.mark.slow
+def test_shipped_manyblockssmallpiles_model_solves_its_test_suite(script, manyblocks):
+    model = TrainedModel.load(shipped_model(script.PDDLGYM_CHECKPOINT.name), manyblocks.domain)
+    results = evaluate(model, manyblocks)
+    assert [r.solved for r in results] == [True] * 10
+    for problem, result in zip(manyblocks.test, results):
+        assert validate_plan(manyblocks.domain, problem, result.actions).valid, problem.name
+
+
+@pytest.mark.slow
+def test_retraining_manyblockssmallpiles_gives_the_shipped_file(script, manyblocks, tmp_path):
+    """Seeded labels and seeded, deterministic, one-thread training: on this CPU and torch
+    build the retrained checkpoint is the shipped file, byte for byte (torch names a
+    checkpoint's archive after its file, hence the same file name)."""
+    checkpoint = script.PDDLGYM_CHECKPOINT
+    retrained, costs = script.train_checkpoint(manyblocks, checkpoint, script.CONFIG)
+    path = tmp_path / f"{checkpoint.name}.pt"
+    retrained.save(path)
+    shipped = TrainedModel.load(shipped_model(checkpoint.name), manyblocks.domain)
+    assert costs["epochs"] == len(shipped.history)
+    for key, value in shipped.network.state_dict().items():
+        assert torch.equal(value, retrained.network.state_dict()[key]), key
+    assert path.read_bytes() == shipped_model(checkpoint.name).read_bytes()
 
 
 @pytest.mark.slow
@@ -100,3 +153,25 @@ def test_quick_run_writes_its_report(tmp_path, script):
     assert {row["repeats"] for row in rows if row["experiment"] != "figure19"} == {"2"}
     ploi = [row for row in rows if row["method"] == "PLOI"]
     assert all(row["solved"] == "True" for row in ploi)
+    assert all(row["valid"] == "True" for row in rows if row["solved"] == "True")
+    # Table 7 on PDDLGym's manyblockssmallpiles: its own section (before Figure 19), CSV, plot
+    assert page.index(script.PDDLGYM_HEADING) < page.index("## Figure 19")
+    assert (tmp_path / "figures" / "learning_blocks_large-pddlgym-table7.png").stat().st_size > 0
+    with open(tmp_path / "results" / "learning_blocks_large-pddlgym.csv") as handle:
+        pddlgym = list(csv.DictReader(handle))
+    assert {row["method"] for row in pddlgym} == {"plain", "random", "PLOI", "plain FD",
+                                                  "PLOI over FD"}
+    assert len(pddlgym) == 2 * 5
+    assert all(row["solved"] == row["valid"] == "True" for row in pddlgym)
+
+
+def test_pddlgym_section_replaces_its_old_self_and_nothing_else(script):
+    heading = script.PDDLGYM_HEADING
+    page = "# Report\n\n## Table 7\n\nold table 7\n\n## Figure 19\n\nK\n"
+    added = script.with_section(page, f"{heading}\n\nfirst")
+    assert added == (f"# Report\n\n## Table 7\n\nold table 7\n\n{heading}\n\nfirst\n\n"
+                     "## Figure 19\n\nK\n")
+    replaced = script.with_section(added, f"{heading}\n\nsecond")
+    assert replaced == added.replace("first", "second")
+    assert script.with_section(page.replace("## Figure 19", "## Training"),
+                               f"{heading}\n\nx").endswith(f"K\n\n{heading}\n\nx\n")

@@ -15,7 +15,6 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 from functools import cached_property
-from pathlib import Path
 
 from ..domains import pddlgym
 from ..domains.blocks import blocks_domain, generate
@@ -26,7 +25,7 @@ from ..pddl import Domain, Problem
 
 #: The seed of every held-out choice; no notebook uses it.
 SEED = 6021
-PDDLGYM = Path(__file__).resolve().parents[2] / "tests" / "data" / "external" / "pddlgym" / "pddl"
+PDDLGYM = pddlgym.PDDLGYM_DIR
 
 
 @dataclass(eq=False)

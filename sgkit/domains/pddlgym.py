@@ -17,6 +17,10 @@ from ..pddl import And, Atom, Domain, Formula, Not, Or, Problem, load_problem, p
 from ..pddl.model import Exists, Forall, Imply
 from ..pddl.parser import read_text
 
+#: Where ``scripts/fetch_test_data.py`` unpacks PDDLGym 0.0.7's PDDL files (git-ignored, so
+#: absent from an installed wheel): the folder tests, assignments and experiments read.
+PDDLGYM_DIR = (Path(__file__).resolve().parents[2] / "tests" / "data" / "external" / "pddlgym"
+               / "pddl")
 _ACTIONS_COMMENT = re.compile(r";\s*\(:actions\s+([^)]*)\)", re.IGNORECASE)
 
 

@@ -26,6 +26,7 @@ from ..bench.runner import solve_with_peer
 from ..pddl import Domain, Problem
 from ..planner import solve
 from ..search.result import PlanResult
+from ..validate import validate_plan
 from .guidance import Scorer, pruning_scorer
 from .planners import (GuidedResult, Solver, goal_agenda, hierarchical, incremental, one_shot,
                        top_k)
@@ -112,11 +113,28 @@ def run(methods: Mapping[str, Method], domain: Domain, problems: Sequence[Proble
             start, cpu = time.perf_counter(), cpu_seconds()
             result = method(domain, problem, timeout)
             elapsed = time.perf_counter() - start
-            rows.append(row(name, problem, result, elapsed))
+            rows.append(row(name, domain, problem, result, elapsed))
             rows[-1]["cpu_s"] = cpu_seconds() - cpu
             bar.update()
     bar.close()
     return pd.DataFrame(rows)
+
+
+def median_run(methods: Mapping[str, Method], domain: Domain, problems: Sequence[Problem],
+               timeout: float | None, repeat: int) -> pd.DataFrame:
+    """:func:`run` ``repeat`` times; per method and problem, the run of median wall-clock
+    time (the upper one of an even count), with ``repeats`` saying how many.
+
+    The machine is shared: one run of a 0.3 s method can take three times as long when a
+    neighbour's job starts. Every repetition does the same work (the methods are
+    deterministic), so the median keeps the measurement and drops the interference.
+    """
+    runs = pd.concat([run(methods, domain, problems, timeout) for _ in range(repeat)],
+                     ignore_index=True)
+    runs["position"] = runs.index % (len(runs) // repeat)     # the same in every run
+    rank = runs.groupby("position")["time_s"].rank(method="first")
+    picked = runs[rank == repeat // 2 + 1].sort_values("position")
+    return picked.drop(columns="position").assign(repeats=repeat).reset_index(drop=True)
 
 
 def cpu_seconds() -> float:
@@ -125,12 +143,16 @@ def cpu_seconds() -> float:
     return time.process_time() + children.ru_utime + children.ru_stime
 
 
-def row(method: str, problem: Problem, result: PlanResult, elapsed: float) -> dict:
+def row(method: str, domain: Domain, problem: Problem, result: PlanResult,
+        elapsed: float) -> dict:
     """The columns every experiment records (``benchmarks/results/*.csv``).
 
     ``ground_s`` and ``search_s`` split the planner's part of ``time_s`` (summed over a
     guided method's attempts), so a report can say where a slow method's time went;
     ``evaluated`` (heuristic evaluations) turns search time into time per evaluation.
+    ``valid`` is the independent validator's verdict on the plan, replayed on the full
+    problem after the clock stopped (None without a plan): guided and peer planners check
+    their plans already, the plain planner does not, and a table claims valid plans for all.
     """
     is_guided = isinstance(result, GuidedResult)
     return {
@@ -145,6 +167,8 @@ def row(method: str, problem: Problem, result: PlanResult, elapsed: float) -> di
         "search_s": result.search_time,
         "evaluated": result.evaluated,
         "plan_length": result.length if result.solved else None,
+        "valid": (validate_plan(domain, problem, result.actions).valid if result.solved
+                  else None),
         "objects_used": result.objects_used if is_guided else len(problem.objects),
         "iterations": result.iterations if is_guided else 1,
     }

@@ -22,8 +22,12 @@ named by no goal atom, so a goal may *mention* a few fewer blocks.
 
 Every size and seed comes from a ``random.Random`` seeded with the suite's name, so a
 suite is the same list of problems on every machine. :func:`load_folder` and
-:func:`pddlgym_suite` read the same kind of suite from PDDLGym files instead (PLOI's own
-``manyblockssmallpiles`` ships with PDDLGym).
+:func:`pddlgym_suite` read the same kind of suite from PDDLGym files instead;
+:func:`ploi_suite` is PLOI's own, PDDLGym's ``manyblockssmallpiles``: the very problems of
+thesis Table 7 (its ten test problems have the object counts of the table's ten rows).
+Its domain is PDDLGym's four-operator Blocks, with a ``handfull`` fact beside
+``handempty``, so a model trained on suite ``a`` does not know its names and it has its
+own checkpoint.
 """
 
 from __future__ import annotations
@@ -33,7 +37,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..domains.blocks import blocks_domain, generate
-from ..domains.pddlgym import load, problem_files
+from ..domains.pddlgym import PDDLGYM_DIR, load, problem_files
 from ..pddl import Domain, Problem
 
 
@@ -64,6 +68,7 @@ SUITES: dict[str, SuiteSpec] = {
     "b": SuiteSpec(40, (10, 15), (3, 6), 10, (15, 55), (8, 16)),
 }
 TEST_SEED_OFFSET = 1000     # test problems never share a generator seed with training ones
+PLOI_SUITE = "manyblockssmallpiles"     # PDDLGym's suite of PLOI's paper and thesis Table 7
 
 
 def _problems(suite: str, split: str, count: int, blocks: tuple[int, int],
@@ -123,3 +128,14 @@ def pddlgym_suite(pddl_dir: str | Path, name: str) -> Suite:
     domain, train = load_folder(pddl_dir / name, domain_file)
     _, test = load_folder(pddl_dir / f"{name}_test", domain_file)
     return Suite(name, domain, train, test)
+
+
+def ploi_suite(pddl_dir: str | Path = PDDLGYM_DIR) -> Suite:
+    """PDDLGym's ``manyblockssmallpiles``: 40 training problems of 13-34 blocks (goals naming
+    2-6 of them), and the 10 test problems of 112-152 blocks (goals naming 11-25) whose
+    object counts are the rows of thesis Table 7.
+
+    A FileNotFoundError names the missing file when PDDLGym's files are not there
+    (``scripts/fetch_test_data.py`` puts them in :data:`~sgkit.domains.pddlgym.PDDLGYM_DIR`).
+    """
+    return pddlgym_suite(pddl_dir, PLOI_SUITE)
