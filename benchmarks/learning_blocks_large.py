@@ -501,6 +501,7 @@ def pddlgym_section(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
         f"{thesis_ratio(None):.1f}x from its ten times. PLOI's mean: {mean['PLOI']:.3f} s "
         f"(thesis: {thesis_numbers.TABLE_7['Mean']['PLOI']:.3f} s).",
         markdown(ratios(summary)),
+        load_note(rows, args.timeout),
         check_table(f"target (issue 11, {PLOI_SUITE})", checks),
         "Where the time goes (means per problem; *other* is restricting, validating, "
         "Python):",
@@ -509,6 +510,19 @@ def pddlgym_section(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
         f"Training of `{PDDLGYM_CHECKPOINT.name}.pt`:",
         training_section(out / "results" / f"{PDDLGYM_NAME}-training.csv"),
     ])
+
+
+def load_note(rows: pd.DataFrame, timeout: float) -> str:
+    """How much the machine's load stretched wall-clock time in ``rows``, and which methods
+    ran out of time (their mean is then a lower bound)."""
+    stretch = rows["time_s"].sum() / rows["cpu_s"].sum()
+    text = (f"Wall-clock time was {stretch:.1f}x CPU time over these runs (on a quiet "
+            "machine the two are about equal, see suite a's summary above): the CPU "
+            "columns say what the methods cost, the wall-clock ones what this run saw.")
+    for method, group in rows[~rows["solved"].astype(bool)].groupby("method", sort=False):
+        text += (f" {method} did not solve {', '.join(group['problem'])} within the "
+                 f"{timeout:.0f} s limit (wall-clock), so its mean is a lower bound.")
+    return text
 
 
 def with_section(page: str, section: str) -> str:

@@ -156,6 +156,7 @@ def test_quick_run_writes_its_report(tmp_path, script):
     assert all(row["valid"] == "True" for row in rows if row["solved"] == "True")
     # Table 7 on PDDLGym's manyblockssmallpiles: its own section (before Figure 19), CSV, plot
     assert page.index(script.PDDLGYM_HEADING) < page.index("## Figure 19")
+    assert "x CPU time over these runs" in page
     assert (tmp_path / "figures" / "learning_blocks_large-pddlgym-table7.png").stat().st_size > 0
     with open(tmp_path / "results" / "learning_blocks_large-pddlgym.csv") as handle:
         pddlgym = list(csv.DictReader(handle))
