@@ -30,3 +30,14 @@ class PDDLError(Exception):
 
 class UnsupportedFeature(PDDLError):
     """Valid PDDL that uses a construct sgkit does not implement (e.g. numeric fluents)."""
+
+
+class GroundingLimit(Exception):
+    """Grounding stopped at a time or memory limit; ``reason`` says which, for the result.
+
+    Not a :class:`PDDLError`: the input is fine, the answer is "no plan within the limits".
+    """
+
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+        super().__init__(reason)

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 from .domains.pddlgym import load
+from .errors import GroundingLimit
 from .grounding import Task, ground
 from .heuristics import make_heuristic
 from .pddl import Domain, Problem
@@ -35,10 +36,14 @@ def solve(domain: Domain, problem: Problem, strategy: str = DEFAULT_SEARCH,
           node_limit: int | None = None) -> PlanResult:
     """Ground and search; the result's ``ground_time`` says how long grounding took.
 
-    The time limit covers grounding and search together, as a planner's does.
+    The time limit covers grounding and search together, as a planner's does; a grounding
+    that runs out of time or memory ends in an unsolved result whose reason says so.
     """
     start = time.perf_counter()
-    task = ground(domain, problem)
+    try:
+        task = ground(domain, problem, timeout)
+    except GroundingLimit as limit:
+        return PlanResult(False, reason=limit.reason, ground_time=time.perf_counter() - start)
     ground_time = time.perf_counter() - start
     remaining = None if timeout is None else max(0.0, timeout - ground_time)
     result = solve_task(task, strategy, heuristic, remaining, node_limit)

@@ -100,7 +100,7 @@ def check_h_add(h_add: StudentHeuristic) -> Report:
             plan = greedy_best_first(task, HFF(task)).plan
             goal_state = task.init
             for op in plan:
-                goal_state = op.apply(goal_state)
+                goal_state = task.apply(op, goal_state)
             _check_states(report, f"{problem.name}: a goal state", h_add, task, [goal_state])
         _check_states(report, f"{problem.name}: {len(states)} states", h_add, task, states)
     return report

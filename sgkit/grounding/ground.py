@@ -13,6 +13,12 @@ The exploration is a join, as in a Datalog engine: when a fact is reached, each 
 precondition it can match is unified with it and the remaining preconditions are looked up
 in hash indexes of the facts reached so far (semi-naive evaluation: every instance is found
 when its last precondition arrives, never by re-scanning).
+
+Derived predicates take part in the same exploration: each rule is joined like an action
+whose one effect is its head, and its reachable instances become the task's axioms
+(:mod:`sgkit.grounding.axioms`, which also replaces big quantified or disjunctive
+conditions by fresh derived predicates so no normal form is multiplied out). Grounding
+checks its ``deadline`` as it goes and stops with :class:`~sgkit.errors.GroundingLimit`.
 """
 
 from __future__ import annotations
@@ -25,12 +31,13 @@ from operator import itemgetter
 from dataclasses import dataclass
 from typing import Callable
 
-from ..errors import PDDLError
-from ..pddl.model import TRUE, Atom, Domain, Increase, Problem, TypedName
+from ..errors import GroundingLimit, PDDLError
+from ..pddl.model import TRUE, Action, Atom, Domain, Increase, Literal, Problem, TypedName
 from ..pddl.parser import undeclared_constants
+from .axioms import ConditionCompiler, layers
 from .normalize import (Conjunction, FlatEffect, ObjectsByType, bindings, disjunctive_normal_form,
                         flatten_effect, substitute)
-from .task import ConditionalEffect, Operator, Task
+from .task import Axiom, ConditionalEffect, Operator, Task
 
 Fact = tuple[str, tuple[str, ...]]      # (predicate, arguments), e.g. ("on", ("a", "b"))
 GOAL_REACHED = ("goal-reached", ())
@@ -63,13 +70,15 @@ class _Rule:
     plain_add: list[tuple[str, Callable]]        # unconditional effects without forall
     plain_delete: list[tuple[str, Callable]]
     quantified_or_conditional: list[FlatEffect]   # the other effects
+    is_axiom: bool = False                        # a derived-predicate rule, not an action
 
 
 class Grounder:
     """Grounds one problem; keeps the intermediate tables a notebook may want to show."""
 
-    def __init__(self, domain: Domain, problem: Problem) -> None:
+    def __init__(self, domain: Domain, problem: Problem, deadline: float | None = None) -> None:
         self.domain, self.problem = domain, problem
+        self.deadline = deadline           # a time.perf_counter() value, or None
         missing = undeclared_constants(domain) - {o.name for o in problem.objects}
         if missing:
             raise PDDLError(f"the domain's actions name {', '.join(sorted(missing))}, which "
@@ -83,20 +92,44 @@ class Grounder:
                     if obj.name not in members:
                         members.append(obj.name)
         changed = {fe.literal.atom.predicate for a in domain.actions
-                   for fe in flatten_effect(a.effect)[0]}
+                   for fe in flatten_effect(a.effect)[0]} | domain.derived_predicates
         self.static = {p.name for p in domain.predicates if p.name not in changed}
         self.init: set[Fact] = {(a.predicate, a.args) for a in problem.init}
         self.costs = {(f.predicate, f.args): v for f, v in problem.numeric_init}
         self.uses_costs = problem.metric is not None
+        self.compiler = ConditionCompiler(self.objects_by_type)
+        self.goal = self.compiler.condition(problem.goal, {}, expand_exists=True)
         self.rules = [rule for action in domain.actions for rule in self._rules(action)]
+        # The derived rules last: compiling the actions above may have made fresh ones.
+        for derived in self.compiler.compile_rules(domain.derived):
+            head = Literal(derived.head)
+            self.rules += self._rules(Action(derived.name, derived.parameters, derived.body,
+                                             head), axiom=True)
+        self.derived = domain.derived_predicates | set(self.compiler.names)
+        self.layer = layers([(rule.action_name,
+                              {p for p, _ in rule.positive if p in self.derived},
+                              {p for p, _ in rule.negative if p in self.derived})
+                             for rule in self.rules if rule.is_axiom])
+
+    def check_time(self) -> None:
+        """Stop grounding once the deadline has passed."""
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            raise GroundingLimit("timeout while grounding")
 
     # --- preparing the join ------------------------------------------------------------
 
-    def _rules(self, action) -> list[_Rule]:
+    def _rules(self, action: Action, axiom: bool = False) -> list[_Rule]:
+        """One rule per disjunct of the (compiled) precondition."""
+        scope = {p.name: p for p in action.parameters}
         literals, costs = flatten_effect(action.effect)
+        literals = [FlatEffect(e.variables, self.compiler.condition(
+                        e.condition, {**scope, **{v.name: v for v in e.variables}}, True),
+                        e.literal) if e.condition != TRUE else e for e in literals]
+        precondition = self.compiler.condition(action.precondition, scope, False)
         rules = []
-        for conjunction in disjunctive_normal_form(action.precondition, self.objects_by_type):
+        for conjunction in disjunctive_normal_form(precondition, self.objects_by_type):
             rules.append(self._rule(action, conjunction, literals, costs))
+            rules[-1].is_axiom = axiom
         return rules
 
     def _rule(self, action, conjunction: Conjunction, effects, costs) -> _Rule:
@@ -193,6 +226,8 @@ class Grounder:
                         reached.add(new)
                         queue.append(new)
         while queue:
+            if len(instances) % 256 == 0:
+                self.check_time()
             fact = queue.popleft()
             predicate, args = fact
             for positions, table in index_by_predicate.get(predicate, ()):
@@ -218,6 +253,7 @@ class Grounder:
         """Extend the binding ``start`` over the remaining literals, one literal at a time."""
         partial = [start]
         for j, positions in order:
+            self.check_time()
             predicate, terms = rule.positive[j]
             table = index[predicate, positions]
             extended = []
@@ -268,7 +304,13 @@ class Grounder:
         ids = {fact: i for i, fact in enumerate(fluent)}
         facts = [_fact_name(f) for f in fluent]
         operators: dict[tuple, Operator] = {}
-        for rule, binding in instances:
+        axioms: dict[Axiom, None] = {}
+        for k, (rule, binding) in enumerate(instances):
+            if k % 256 == 0:
+                self.check_time()
+            if rule.is_axiom:
+                axioms.setdefault(self._axiom(rule, binding, ids))
+                continue
             op = self._operator(rule, binding, ids)
             key = (op.name, op.pre, op.neg_pre, op.add, op.delete, op.conditional)
             operators.setdefault(key, op)
@@ -277,10 +319,19 @@ class Grounder:
         task = Task(self.problem.name, facts,
                     frozenset(ids[f] for f in self.init if f in ids), goal, ops, goal_neg,
                     tuple(o.name for o in self.domain.constants + self.problem.objects),
-                    self.uses_costs)
+                    self.uses_costs, axioms=list(axioms),
+                    derived=frozenset(i for f, i in ids.items() if f[0] in self.derived))
+        task.init = task.close(task.init)
         task.statistics.update(ground_time=time.perf_counter() - start,
-                               facts=len(facts), operators=len(ops))
+                               facts=len(facts), operators=len(ops), axioms=len(axioms))
         return task
+
+    def _axiom(self, rule: _Rule, binding: dict[str, str], ids) -> Axiom:
+        """A derived rule's instance; its negative conditions on unreachable facts hold."""
+        negative = (ids.get((p, args(binding))) for p, args in rule.fluent_negative)
+        return Axiom(ids[rule.action_name, tuple(binding[p] for p in rule.action_parameters)],
+                     frozenset([ids[p, args(binding)] for p, args in rule.fluent_positive]),
+                     frozenset(i for i in negative if i is not None), self.layer[rule.action_name])
 
     def _literal_ids(self, literals, ids) -> tuple[set[int], set[int]] | None:
         """Fluent literals as (positive ids, negative ids); None if statically false."""
@@ -361,7 +412,7 @@ class Grounder:
 
     def _goal(self, ids, facts: list[str], ops: list[Operator]) -> tuple[frozenset, frozenset]:
         alternatives = []
-        for conjunction in disjunctive_normal_form(self.problem.goal, self.objects_by_type,
+        for conjunction in disjunctive_normal_form(self.goal, self.objects_by_type,
                                                    expand_exists=True):
             literals = [((a.predicate, a.args), positive) for a, positive in conjunction.literals]
             ids_of = self._literal_ids(literals, ids)
@@ -422,7 +473,16 @@ def _without_garbage_collector():
             gc.enable()
 
 
-def ground(domain: Domain, problem: Problem) -> Task:
-    """The ground task of ``problem``: see the module docstring for how."""
-    with _without_garbage_collector():
-        return Grounder(domain, problem).task()
+def ground(domain: Domain, problem: Problem, timeout: float | None = None) -> Task:
+    """The ground task of ``problem``: see the module docstring for how.
+
+    Past ``timeout`` seconds, :class:`~sgkit.errors.GroundingLimit` is raised; running out
+    of memory raises it too (reason "memory while grounding"), so callers report a limit
+    rather than crash.
+    """
+    deadline = None if timeout is None else time.perf_counter() + timeout
+    try:
+        with _without_garbage_collector():
+            return Grounder(domain, problem, deadline).task()
+    except MemoryError:
+        raise GroundingLimit("memory while grounding") from None

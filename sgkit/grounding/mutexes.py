@@ -231,8 +231,15 @@ class MutexFinder:
 
 
 def mutex_groups(task: Task) -> list[tuple[int, ...]]:
-    """Sets of facts (as sorted tuples of fact ids) of which at most one is ever true."""
-    return MutexFinder(task).groups()
+    """Sets of facts (as sorted tuples of fact ids) of which at most one is ever true.
+
+    Derived facts are left out: the balance test reasons about operator effects, and no
+    operator changes a derived fact (the axioms do)."""
+    groups = MutexFinder(task).groups()
+    if not task.derived:
+        return groups
+    kept = (tuple(f for f in group if f not in task.derived) for group in groups)
+    return [group for group in kept if len(group) > 1]
 
 
 @dataclass
@@ -282,7 +289,7 @@ class FiniteDomainTask:
 def finite_domain(task: Task) -> FiniteDomainTask:
     """The finite-domain view of ``task``: mutex groups, greedy cover, binary leftovers."""
     groups = mutex_groups(task)
-    negative = set(task.goal_neg)
+    negative = set(task.goal_neg) | task.derived     # derived facts: binary variables
     for op in task.operators:
         negative |= op.neg_pre
         for effect in op.conditional:
@@ -338,4 +345,5 @@ def _has_none(task: Task, variables: list[list[int]], variable_of: list[int]) ->
     result[var[sorted(task.init)]] = False
     result[emptied] = True
     result[conditional] = True
+    result[var[sorted(task.derived)]] = True        # the axioms may stop deriving them
     return result.tolist()

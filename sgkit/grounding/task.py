@@ -7,6 +7,12 @@ does millions of times cheap and obvious:
 
 * ``op.applicable(state)`` is ``op.pre <= state and state.isdisjoint(op.neg_pre)``;
 * ``op.apply(state)`` is ``(state - op.delete) | op.add`` (plus conditional effects).
+
+Derived predicates (PDDL 2.2) add *axioms*: a derived fact is true exactly when some axiom
+for it fires, in the least fixed point computed layer by layer (``not`` read as failure to
+derive a fact of a lower layer). Every state search sees is *closed* under the axioms:
+:meth:`Task.close` recomputes the derived facts from the others, and
+:meth:`Task.successors` and :meth:`Task.apply` close every successor.
 """
 
 from __future__ import annotations
@@ -26,6 +32,25 @@ class ConditionalEffect:
     neg_pre: frozenset[int]
     add: frozenset[int]
     delete: frozenset[int]
+
+
+@dataclass(frozen=True)
+class Axiom:
+    """A ground derived-predicate rule: ``head`` holds if ``pre`` hold and ``neg_pre`` do not.
+
+    ``layer`` is the head's stratum: ``neg_pre`` only names facts of lower layers (or facts
+    actions change), so they are final when this layer is evaluated.
+    """
+
+    head: int
+    pre: frozenset[int]
+    neg_pre: frozenset[int]
+    layer: int
+
+    def operator(self, name: str) -> "Operator":
+        """The axiom as relaxed heuristics see it: a zero-cost operator ``pre -> {head}``,
+        its negative conditions dropped (as Fast Downward's heuristics do)."""
+        return Operator(name, self.pre, frozenset({self.head}), frozenset(), 0.0)
 
 
 @dataclass(eq=False, slots=True)
@@ -79,6 +104,59 @@ class Task:
     objects: tuple[str, ...] = ()
     uses_costs: bool = False
     statistics: dict[str, float] = field(default_factory=dict)
+    axioms: list[Axiom] = field(default_factory=list)
+    derived: frozenset[int] = frozenset()      # the ids of derived facts
+
+    @cached_property
+    def relaxed_operators(self) -> list[Operator]:
+        """The operators followed by the axioms as zero-cost operators: what the relaxed
+        heuristics explore. Indices below ``len(self.operators)`` are real operators."""
+        return self.operators + [axiom.operator(f"(axiom {self.facts[axiom.head]})")
+                                 for axiom in self.axioms]
+
+    @cached_property
+    def _axiom_layers(self) -> list[tuple[list[Axiom], frozenset[int]]]:
+        """The axioms grouped by layer, lowest first, with the heads of each layer."""
+        by_layer: dict[int, list[Axiom]] = {}
+        for axiom in self.axioms:
+            by_layer.setdefault(axiom.layer, []).append(axiom)
+        return [(by_layer[k], frozenset(a.head for a in by_layer[k])) for k in sorted(by_layer)]
+
+    def close(self, state: State) -> State:
+        """``state`` with its derived facts recomputed from the others (a no-op without
+        axioms). Within a layer, an axiom waits for the count of its missing conditions to
+        drop to zero, as in a relaxed exploration, so each axiom is looked at a few times
+        rather than once per round."""
+        if not self.axioms:
+            return state
+        true = set(state - self.derived)
+        for axioms, heads in self._axiom_layers:
+            waiting: dict[int, list[list]] = {}
+            ready = []
+            for axiom in axioms:
+                if not true.isdisjoint(axiom.neg_pre):
+                    continue
+                missing = axiom.pre - true
+                if not missing:
+                    ready.append(axiom.head)
+                elif missing <= heads:          # only this layer's heads can still appear
+                    counter = [len(missing), axiom.head]
+                    for fact in missing:
+                        waiting.setdefault(fact, []).append(counter)
+            while ready:
+                fact = ready.pop()
+                if fact in true:
+                    continue
+                true.add(fact)
+                for counter in waiting.get(fact, ()):
+                    counter[0] -= 1
+                    if counter[0] == 0:
+                        ready.append(counter[1])
+        return frozenset(true)
+
+    def apply(self, op: Operator, state: State) -> State:
+        """The successor of ``state`` by ``op``, closed under the axioms."""
+        return self.close(op.apply(state))
 
     @cached_property
     def fact_index(self) -> dict[str, int]:
@@ -120,7 +198,7 @@ class Task:
 
     def successors(self, state: State) -> Iterator[tuple[Operator, State]]:
         for op in self.applicable(state):
-            yield op, op.apply(state)
+            yield op, self.close(op.apply(state))
 
     def describe(self, state: State) -> list[str]:
         """The facts true in ``state``, by name, sorted."""

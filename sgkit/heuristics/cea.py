@@ -51,6 +51,9 @@ least conditional first, so the obvious way in usually comes first).
   operator's unconditional effects plus the effect's own).
 * *Disjunctive goals* need nothing special: their ``is_goal_test`` pseudo-operators are
   zero-cost transitions of the ``(goal-reached)`` variable.
+* *Derived facts* have binary variables; each axiom is a zero-cost transition to its head
+  (``Task.relaxed_operators``), and a condition that a derived fact be false is dropped, as
+  the relaxed heuristics drop it: no operator ever makes a derived fact false directly.
 
 **Dead ends.** h = ``math.inf`` when the goal is never settled. Every fact h_CEA reaches
 is reachable under the delete relaxation, so a state whose goal is relaxed-unreachable
@@ -112,9 +115,10 @@ class TransitionGraphs:
         self.fdr = fdr
         task = fdr.task
         self.goal = tuple(sorted({self._fact(f) for f in task.goal} |
-                                 {self._none(f) for f in task.goal_neg}))
+                                 {self._none(f) for f in task.goal_neg - task.derived}))
         edges: list[list[_Edge]] = [[] for _ in fdr.variables]
-        for index, op in enumerate(task.operators):
+        operators = task.relaxed_operators
+        for index, op in enumerate(operators):
             for variable, edge in self._edges(index, op):
                 edges[variable].append(edge)
         self.context: list[tuple[int, ...]] = []
@@ -125,7 +129,7 @@ class TransitionGraphs:
             outgoing: list[list[Transition]] = [[] for _ in range(fdr.none(variable) + 1)]
             for index, source, target, conditions, effects in variable_edges:
                 transition = Transition(
-                    index, source, target, task.operators[index].cost,
+                    index, source, target, operators[index].cost,
                     tuple((slot[v], d) for v, d in sorted(conditions.items())),
                     tuple((slot[v], d) for v, d in sorted(effects.items()) if v in slot))
                 sources = range(len(outgoing)) if source is None else (source,)
@@ -177,7 +181,8 @@ class TransitionGraphs:
     def _conditions(self, pre: frozenset[int], neg_pre: frozenset[int]) -> dict[int, int] | None:
         """The precondition as variable -> value ("not f": f's variable is *none*), or None
         when it asks two values of one variable."""
-        wanted = [self._fact(f) for f in pre] + [self._none(f) for f in neg_pre]
+        wanted = [self._fact(f) for f in pre] + [self._none(f)
+                                                 for f in neg_pre - self.fdr.task.derived]
         conditions = dict(wanted)
         return conditions if len(conditions) == len(set(wanted)) else None
 
@@ -382,4 +387,6 @@ class ContextEnhancedAdditive(Heuristic):
         h = evaluation.run()
         if h == math.inf:
             return h, []
-        return h, [self.task.operators[index] for index in evaluation.preferred()]
+        operators = self.task.operators           # axioms (higher indices) are not preferred
+        return h, [operators[index] for index in evaluation.preferred()
+                   if index < len(operators)]

@@ -156,7 +156,7 @@ class LandmarkCount(Heuristic):
         if needed is None:
             return math.inf, []
         return float(len(needed)), [op for op in self.task.applicable(state)
-                                    if not needed.isdisjoint(op.apply(state) - state)]
+                                    if not needed.isdisjoint(self.task.apply(op, state) - state)]
 
     def _needed_unless_dead_end(self, state: State) -> set[int] | None:
         if not relaxed_reachable(self.relaxed, state)[self.relaxed.goal].all():

@@ -8,7 +8,8 @@ it is NP-hard. The three heuristics here approximate h+ cheaply. Negative precon
 and negative goals are dropped as well, and an operator with conditional effects becomes
 one *pseudo-action* per effect, whose preconditions are the operator's plus the effect's
 condition (Fast Downward's treatment). Pseudo-operators of disjunctive goals are ordinary
-zero-cost actions.
+zero-cost actions, and so are axioms (derived predicates): ``pre -> {head}`` at cost 0,
+their negative conditions dropped (``Task.relaxed_operators``).
 
 **h_max and h_add** (Bonet & Geffner, "Planning as heuristic search", AIJ 2001; the HSP
 heuristic of thesis ref. [19]) give every fact ``p`` a cost ``c(p)``: 0 if ``p`` is true in
@@ -76,7 +77,7 @@ def relaxed_planning_graph(task: Task, state: State) -> list[tuple[set[int], lis
     """
     reached = set(state)
     new_facts = set(state)
-    waiting = list(task.operators)
+    waiting = list(task.relaxed_operators)
     applicable: list[Operator] = []
     layers = []
     while True:
@@ -120,7 +121,8 @@ class RelaxedTask:
         self.n_facts = len(task.facts)
         # The pseudo-actions as plain Python lists (cheap to build for 45k operators).
         operator_of, pres, add_counts, add_facts = [], [], [], []
-        for index, op in enumerate(task.operators):
+        operators = task.relaxed_operators        # real operators first, then the axioms
+        for index, op in enumerate(operators):
             effects = [(op.pre, op.add)] + [(op.pre | e.pre, e.add) for e in op.conditional]
             for pre, add in effects:
                 if add:
@@ -133,7 +135,7 @@ class RelaxedTask:
         renumber = np.empty_like(order)
         renumber[order] = np.arange(len(order))
         self.operator_of = np.array(operator_of, dtype=np.intp)[order]
-        self.operator_cost = np.array([op.cost for op in task.operators], dtype=np.float64)
+        self.operator_cost = np.array([op.cost for op in operators], dtype=np.float64)
         self.action_cost = self.operator_cost[self.operator_of]
         # Column j: the j-th precondition of the pseudo-actions with more than j of them.
         pre_facts_array = np.fromiter(chain.from_iterable(pres), dtype=np.intp,
@@ -239,7 +241,8 @@ class RelaxedTask:
             supporter, supporter_level = self.best_supporter(fact, cost, level, action_cost)
             steps.add((supporter_level, self.operator_index[supporter]))
             open_facts += self.pre_rows[supporter]
-        plan = [self.task.operators[index] for _, index in sorted(steps)]
+        real = self.task.operators                 # axioms are not part of the plan
+        plan = [real[index] for _, index in sorted(steps) if index < len(real)]
         used = sorted({index for _, index in steps})
         return plan, float(self.operator_cost[used].sum())
 

@@ -177,7 +177,7 @@ class Demonstration:
         for op in self.plan:
             if not op.is_goal_test:
                 steps.append((state, op))
-            state = op.apply(state)
+            state = self.task.apply(op, state)
         return steps
 
 

@@ -4,7 +4,7 @@
 text with errors that name file, line and column, and ``writer`` prints them back.
 """
 
-from .model import (Action, And, AndEffect, Atom, Domain, Effect, Exists, Forall,
+from .model import (Action, And, AndEffect, Atom, DerivedRule, Domain, Effect, Exists, Forall,
                     ForallEffect, Formula, Imply, Increase, Literal, Not, Or, Predicate,
                     Problem, TypedName, When)
 from .parser import (load_domain, load_problem, parse_domain, parse_problem,
@@ -12,7 +12,7 @@ from .parser import (load_domain, load_problem, parse_domain, parse_problem,
 from .writer import write_domain, write_problem
 
 __all__ = [
-    "Action", "And", "AndEffect", "Atom", "Domain", "Effect", "Exists", "Forall",
+    "Action", "And", "AndEffect", "Atom", "DerivedRule", "Domain", "Effect", "Exists", "Forall",
     "ForallEffect", "Formula", "Imply", "Increase", "Literal", "Not", "Or", "Predicate",
     "Problem", "TypedName", "When", "load_domain", "load_problem", "parse_domain",
     "parse_problem", "undeclared_constants", "write_domain", "write_problem",

@@ -151,6 +151,25 @@ class Action:
 
 
 @dataclass(frozen=True)
+class DerivedRule:
+    """``(:derived (name ?x ...) body)``: ``name(x...)`` holds whenever ``body`` does (PDDL 2.2).
+
+    A derived predicate is never changed by an action: its value in a state is the least
+    fixed point of its rules over the state's other facts, with ``not`` read as failure to
+    derive (the rules must be stratified). A predicate may have several rules; they act as
+    a disjunction.
+    """
+
+    name: str
+    parameters: tuple[TypedName, ...]
+    body: Formula
+
+    @property
+    def head(self) -> Atom:
+        return Atom(self.name, tuple(p.name for p in self.parameters))
+
+
+@dataclass(frozen=True)
 class Domain:
     name: str
     requirements: tuple[str, ...] = ()
@@ -159,6 +178,11 @@ class Domain:
     predicates: tuple[Predicate, ...] = ()
     functions: tuple[Function, ...] = ()
     actions: tuple[Action, ...] = ()
+    derived: tuple[DerivedRule, ...] = ()
+
+    @property
+    def derived_predicates(self) -> frozenset[str]:
+        return frozenset(rule.name for rule in self.derived)
 
     def predicate(self, name: str) -> Predicate:
         return {p.name: p for p in self.predicates}[name]

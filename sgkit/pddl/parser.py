@@ -25,7 +25,8 @@ from pathlib import Path
 
 from ..errors import PDDLError, UnsupportedFeature
 from .lexer import SList, Symbol, read_sexpr
-from .model import (ROOT_TYPE, TRUE, Action, And, AndEffect, Atom, Domain, Effect, Exists,
+from .model import (ROOT_TYPE, TRUE, Action, And, AndEffect, Atom, DerivedRule, Domain,
+                    Effect, Exists,
                     Forall, ForallEffect, Formula, Function, Imply, Increase, Literal, Not,
                     Or, Predicate, Problem, TypedName, When, is_variable)
 
@@ -33,6 +34,7 @@ SUPPORTED_REQUIREMENTS = {
     ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
     ":equality", ":existential-preconditions", ":universal-preconditions",
     ":quantified-preconditions", ":conditional-effects", ":adl", ":action-costs",
+    ":derived-predicates",
 }
 _IMPLIED = {
     ":adl": {":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
@@ -104,7 +106,7 @@ class Parser:
 
     def unsupported(self, construct: str, at: Symbol | SList) -> UnsupportedFeature:
         return UnsupportedFeature(f"'{construct}' is not supported by sgkit (numeric fluents "
-                                  "beyond action costs, derived predicates, durative actions and "
+                                  "beyond action costs, durative actions and "
                                   "non-deterministic effects are not implemented)", self.file, at.line, at.column)
 
     def symbol(self, node: Symbol | SList, what: str) -> Symbol:
@@ -334,6 +336,7 @@ class Parser:
         parts: dict[str, object] = {"requirements": (), "types": (), "constants": (),
                                     "predicates": (), "functions": ()}
         actions: list[Action] = []
+        derived: list[DerivedRule] = []
         for section in sections:
             keyword = section[0]
             if keyword == ":requirements":
@@ -352,13 +355,56 @@ class Parser:
                 parts["functions"] = self.functions_section(section)
             elif keyword == ":action":
                 actions.append(self.action(section))
-            elif keyword in (":derived", ":durative-action", ":process", ":event"):
+            elif keyword == ":derived":
+                derived.append(self.derived_rule(section))
+            elif keyword in (":durative-action", ":process", ":event"):
                 raise self.unsupported(str(keyword), keyword)
             else:
                 raise self.error(f"unknown domain section '{keyword}'", keyword)
         self.no_duplicates([a.name for a in actions], [s[1] for s in sections if len(s) > 1],
                            "actions")
-        return Domain(name, actions=tuple(actions), **parts)
+        self.no_derived_effects(actions, {rule.name for rule in derived}, sections)
+        return Domain(name, actions=tuple(actions), derived=tuple(derived), **parts)
+
+    def derived_rule(self, section: SList) -> DerivedRule:
+        """``(:derived (name ?x - t ...) formula)``; the predicate must be declared."""
+        if len(section) != 3:
+            raise self.error("expected '(:derived (predicate ?x ...) formula)'", section)
+        self.need(":derived-predicates", section)
+        head = self.slist(section[1], "the derived predicate and its parameters")
+        name = self.head(head, "a predicate name")
+        predicate = self.predicates.get(name)
+        if predicate is None:
+            raise self.error(f"unknown predicate '{name}' (declare derived predicates in "
+                             ":predicates)", name)
+        parameters = self.typed_list(head[1:], f"parameters of derived '{name}'",
+                                     allow_variables=True)
+        if len(parameters) != predicate.arity:
+            raise self.error(f"wrong arity: '{name}' takes {predicate.arity} argument(s), "
+                             f"got {len(parameters)}", name)
+        # An untyped head parameter takes the type the :predicates declaration gives it.
+        parameters = tuple(TypedName(p.name, declared.types) if p.types == (ROOT_TYPE,) else p
+                           for p, declared in zip(parameters, predicate.parameters))
+        body = self.formula(section[2], _Scope({p.name: p for p in parameters}, None))
+        return DerivedRule(str(name), parameters, body)
+
+    def no_derived_effects(self, actions: list[Action], derived: set[str],
+                           sections: list[SList]) -> None:
+        """Actions may not change a derived predicate: its value comes from its rules."""
+        def changed(effect: Effect) -> set[str]:
+            if isinstance(effect, Literal):
+                return {effect.atom.predicate}
+            if isinstance(effect, AndEffect):
+                return set().union(*(changed(p) for p in effect.parts))
+            if isinstance(effect, (When, ForallEffect)):
+                return changed(effect.effect)
+            return set()
+
+        for action, section in zip(actions, (s for s in sections if s[0] == ":action")):
+            clash = changed(action.effect) & derived
+            if clash:
+                raise self.error(f"action '{action.name}' changes the derived predicate "
+                                 f"'{min(clash)}'", section)
 
     def types_section(self, section: SList) -> tuple[TypedName, ...]:
         # Types may be used as parents before they are declared: declare all names first.
@@ -505,6 +551,9 @@ class Parser:
                 atom = self.atom(item, scope)
                 if atom.predicate == "=":
                     raise self.error("'=' between objects cannot be an initial fact", item)
+                if atom.predicate in domain.derived_predicates:
+                    raise self.error(f"'{atom.predicate}' is a derived predicate and cannot "
+                                     "be an initial fact", item)
                 atoms.append(atom)
         return tuple(dict.fromkeys(atoms)), tuple(numbers)
 
@@ -549,5 +598,6 @@ def undeclared_constants(domain: Domain) -> set[str]:
             for name in node.__dataclass_fields__:
                 visit(getattr(node, name))
 
-    visit([(a.precondition, a.effect) for a in domain.actions])
+    visit([(a.precondition, a.effect) for a in domain.actions]
+          + [rule.body for rule in domain.derived])
     return found - {c.name for c in domain.constants}

@@ -7,7 +7,7 @@ tests check it on all of PDDLGym.
 
 from __future__ import annotations
 
-from .model import (ROOT_TYPE, Action, And, AndEffect, Atom, Domain, Effect, Exists,
+from .model import (ROOT_TYPE, Action, And, AndEffect, Atom, DerivedRule, Domain, Effect, Exists,
                     ForallEffect, Formula, Imply, Increase, Literal, Not, Or, Problem,
                     TypedName, When)
 
@@ -69,6 +69,11 @@ def _action(a: Action) -> str:
             f"    :effect {effect(a.effect)})")
 
 
+def _derived(rule: DerivedRule) -> str:
+    head = " ".join([rule.name] + ([typed_list(rule.parameters)] if rule.parameters else []))
+    return f"  (:derived ({head})\n    {formula(rule.body)})"
+
+
 def write_domain(domain: Domain) -> str:
     lines = [f"(define (domain {domain.name})"]
     if domain.requirements:
@@ -86,6 +91,7 @@ def write_domain(domain: Domain) -> str:
         declared = [f"({' '.join([f.name] + ([typed_list(f.parameters)] if f.parameters else []))})"
                     for f in domain.functions]
         lines.append(f"  (:functions {' '.join(declared)})")
+    lines += [_derived(rule) for rule in domain.derived]
     lines += [_action(a) for a in domain.actions]
     return "\n".join(lines) + ")\n"
 

@@ -190,7 +190,7 @@ def lazy_greedy_best_first(task: Task, heuristic: Heuristic | None = None,
             if not frontier:
                 return stats.result("unsolvable")
             _, (parent, op) = frontier.pop()
-            state = op.apply(parent)
+            state = task.apply(op, parent)
             if state not in parents:
                 break
         parents[state] = (parent, op)

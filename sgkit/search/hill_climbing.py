@@ -132,7 +132,7 @@ def _search_better_state(task: Task, h: Heuristic, state: State, value: float,
         for op in task.applicable(node):
             if helpful_only and op not in allowed:
                 continue
-            child = op.apply(node)
+            child = task.apply(op, node)
             stats.generated += 1
             if child in parents:
                 continue

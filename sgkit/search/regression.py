@@ -222,12 +222,15 @@ def regression_plan(task: Task, budget: Budget | None = None, fact_costs: str = 
     of the operators regressed so far: with ``fact_costs="max"`` (admissible and
     consistent) the plan is optimal. Exact duplicates are detected; subsumed partial states
     (supersets of ones already seen) are not, for simplicity. Partial states requiring two
-    mutex facts are pruned (:class:`Mutexes`), which loses no plan. Complete on tasks
+    mutex facts are pruned (:class:`Mutexes`), which loses no plan. Tasks with derived
+    predicates (axioms) are not handled: ``"failed"`` at once. Complete on tasks
     without conditional effects: ``"unsolvable"`` once every partial state has been
     expanded (with conditional effects, ``"failed"``: see the module docstring).
     """
     budget = budget or Budget()
     stats = SearchStats()
+    if task.axioms:            # derived facts have no achievers to regress through
+        return _result(stats, "failed")
     h = FactCosts(task, fact_costs)
     mutexes = Mutexes(task)
     achievers: dict[int, list[Operator]] = {}   # fact -> operators (maybe) adding it

@@ -216,7 +216,7 @@ class PlanExplorer:
         self.chosen, self.task, self.result, self.steps = chosen, task, result, steps
         self.states = [task.init]
         for op in steps:
-            self.states.append(op.apply(self.states[-1]))
+            self.states.append(task.apply(op, self.states[-1]))
         self.stats.value = stats_table(result)
         if result.solved:
             self.status.value = (f"solved {html.escape(chosen.title)}: a plan of "
