@@ -12,11 +12,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import sys
 import time
-from typing import Callable, Sequence
+from contextlib import contextmanager
+from typing import Callable, Iterator, Sequence
 
-from .errors import PDDLError
+from .errors import GroundingLimit, PDDLError
 
 # Start-up is part of every plan's time. sgkit searches in one thread and its numpy code
 # (sgkit.heuristics.relaxation) never calls BLAS, yet numpy's OpenBLAS starts a worker
@@ -33,6 +35,8 @@ GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guida
 MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
                 "agenda"]
 EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+DEFAULT_MEMORY_MB = 4096        # address space of `plan` and `check`; sgkit plan uses ~0.1 GB
+CHECK_TIMEOUT = 60.0            # seconds `check` may spend grounding by default
 
 
 class _ArgumentParser(argparse.ArgumentParser):
@@ -50,7 +54,26 @@ def _print_json(data: dict) -> None:
 
 # --- sgkit plan --------------------------------------------------------------------------
 
+@contextmanager
+def memory_bound(megabytes: int) -> Iterator[None]:
+    """Cap this process's address space, so that an exploding grounding raises MemoryError
+    (reported as a limit, exit 1) instead of swapping the machine; the previous limit is
+    restored afterwards (tests call :func:`main` in their own process)."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    limit = megabytes * 2**20 if hard == resource.RLIM_INFINITY else min(megabytes * 2**20, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
 def plan_command(args: argparse.Namespace) -> int:
+    with memory_bound(args.memory):
+        return _plan(args)
+
+
+def _plan(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     extra: dict = {}
     if args.guidance is None:
@@ -135,35 +158,55 @@ def _named_formula(text: str) -> tuple[str, str]:
 # --- sgkit check ---------------------------------------------------------------------------
 
 def check_command(args: argparse.Namespace) -> int:
+    """Parse, ground within ``--timeout`` and ``--memory``, and summarise; exit 1 at a limit."""
+    with memory_bound(args.memory):
+        return _check(args)
+
+
+def _check(args: argparse.Namespace) -> int:
     from .pddl.lexer import read_sexpr
     from .pddl.parser import Parser, read_text
 
+    start = time.perf_counter()
     parser = Parser(args.domain)
     domain = parser.domain(read_sexpr(read_text(args.domain), args.domain))
     summary: dict = {"domain": domain.name, "requirements": list(domain.requirements),
                      "types": [t.name for t in domain.types],
                      "predicates": [p.name for p in domain.predicates],
+                     "derived_predicates": sorted(domain.derived_predicates),
                      "actions": [a.name for a in domain.actions]}
     warnings = list(parser.warnings)
+    limit = None
     if args.problem:
         from .domains.pddlgym import load
         from .grounding import ground
 
         domain, problem = load(args.domain, args.problem)
-        task = ground(domain, problem)
         summary.update(problem=problem.name, objects=len(problem.objects),
-                       init_facts=len(problem.init), ground_facts=len(task.facts),
-                       ground_operators=len(task.operators),
-                       grounding_time=round(task.statistics["ground_time"], 4))
+                       init_facts=len(problem.init))
+        remaining = (None if args.timeout is None
+                     else max(0.0, args.timeout - (time.perf_counter() - start)))
+        try:
+            task = ground(domain, problem, remaining)
+        except GroundingLimit as reached:
+            limit = reached.reason
+        else:
+            summary.update(ground_facts=len(task.facts), ground_operators=len(task.operators),
+                           derived_facts=len(task.derived), axioms=len(task.axioms),
+                           grounding_time=round(task.statistics["ground_time"], 4))
+    if limit is not None:
+        summary["limit"] = limit
     if args.json:
         _print_json({**summary, "warnings": warnings})
     else:
         for key, value in summary.items():
             text = ", ".join(value) if isinstance(value, list) else value
-            print(f"{key:>17}: {text}")
+            print(f"{key:>18}: {text}")
         for warning in warnings:
             print(warning, file=sys.stderr)
-    return EXIT_OK
+        if limit is not None:
+            print(f"sgkit: {limit}", file=sys.stderr)
+    return EXIT_OK if limit is None else EXIT_NO
 
 
 # --- sgkit sgplan generate -------------------------------------------------------------------
@@ -242,6 +285,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--heuristic", default="ff", choices=HEURISTIC_CHOICES)
     plan.add_argument("--timeout", type=float, default=None, help="seconds (parse+ground+search)")
     plan.add_argument("--node-limit", type=int, default=None, help="maximum expansions")
+    plan.add_argument("--memory", type=_positive, default=DEFAULT_MEMORY_MB, metavar="MB",
+                      help=f"address-space bound (default {DEFAULT_MEMORY_MB} MB)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
     guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
@@ -268,6 +313,10 @@ def build_parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check", help="parse (and ground) PDDL and summarise it")
     check.add_argument("domain")
     check.add_argument("problem", nargs="?")
+    check.add_argument("--timeout", type=float, default=CHECK_TIMEOUT,
+                       help=f"seconds for parsing and grounding (default {CHECK_TIMEOUT:g})")
+    check.add_argument("--memory", type=_positive, default=DEFAULT_MEMORY_MB, metavar="MB",
+                       help=f"address-space bound (default {DEFAULT_MEMORY_MB} MB)")
     check.add_argument("--json", action="store_true")
     check.set_defaults(run=check_command)
 
@@ -328,6 +377,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sgkit: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:                         # outside grounding, which reports it itself
+        print(f"sgkit: out of memory (the bound is --memory {getattr(args, 'memory', '?')} MB)",
+              file=sys.stderr)
+        return EXIT_NO
     except RecursionError:
         print("sgkit: input nested too deeply to process", file=sys.stderr)
         return EXIT_BAD_INPUT

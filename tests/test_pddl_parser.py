@@ -79,9 +79,8 @@ def test_writer_round_trips_the_feature_domain():
 # --- real files ------------------------------------------------------------------------
 
 # PDDLGym files that sgkit must refuse, and why: each is either malformed or uses a feature
-# outside sgkit's list (probabilistic effects, derived predicates).
+# outside sgkit's list (probabilistic effects).
 REFUSED = {
-    "derivedblocks": (UnsupportedFeature, ":derived"),
     "easygripper": (PDDLError, "expected a variable"),        # '?obj -ball': a typo in the file
     "explodingblocks": (UnsupportedFeature, "probabilistic"),
     "manyexplodingblockssmallpiles": (UnsupportedFeature, "probabilistic"),

@@ -10,9 +10,16 @@ rules (axioms) say when it holds, and the condition mentions only that predicate
 
 * a big ``(or A B)`` becomes ``(d x...)`` with two rules ``d :- A`` and ``d :- B``;
 * ``(forall (?y) A)`` that is not a plain conjunction becomes ``(not (d x...))`` with the
-  rule ``d :- (exists (?y) (not A))``, the negation read as failure to derive;
+  rule ``d :- (exists (?y) (not A))``, the negation read as failure to derive. Grounding
+  the rule only joins the witnesses of a violation (``(requires ?w ?r)`` and not
+  ``(committed ?r ?w)``), never every binding of ``?y``;
 * in goals and effect conditions (which have no parameters to carry an ``exists``), a big
   ``(exists (?y) A)`` becomes ``(d x...)`` with the rule ``d :- A``.
+
+A negated derived fact says nothing to relaxed heuristics, which drop negative conditions.
+So, as Fast Downward's translator does, each ground derived fact needed false also gets
+*negated axioms* (:func:`negated_conditions`): ``(not d)`` is the conjunction, over d's
+axioms, of "some condition of this axiom fails", multiplied out when small.
 
 ``x...`` are the subformula's free variables, so the grounder's relaxed exploration grounds
 the rules like actions and only instantiates the reachable ones. Conditions whose normal
@@ -27,6 +34,7 @@ its negative ones, and a state is closed under the axioms layer by layer
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -116,11 +124,10 @@ class ConditionCompiler:
         return self._define(f, scope)
 
     def _define(self, f: Formula, scope: dict[str, TypedName]) -> Formula:
-        """A fresh derived atom equivalent to ``f`` (or its negation, for a ``forall``)."""
+        """A fresh derived atom equivalent to ``f`` (its negation, for a ``forall``)."""
         name = f"@derived-{len(self.names)}"      # '@' cannot start a PDDL name: no clash
         self.names.append(name)
         parameters = tuple(scope[v] for v in free_variables(f))
-        head = Atom(name, tuple(p.name for p in parameters))
         if isinstance(f, Forall):
             bodies: tuple[Formula, ...] = (Exists(f.variables, Not(f.body)),)
         elif isinstance(f, Or):
@@ -128,6 +135,7 @@ class ConditionCompiler:
         else:
             bodies = (f,)
         self._pending.extend(DerivedRule(name, parameters, body) for body in bodies)
+        head = Atom(name, tuple(p.name for p in parameters))
         return Not(head) if isinstance(f, Forall) else head
 
 
@@ -152,3 +160,26 @@ def layers(dependencies: list[tuple[str, set[str], set[str]]]) -> dict[str, int]
                                     "negation: the axioms are not stratified")
         if not changed:
             return layer
+
+
+def negated_conditions(axioms: list[tuple[frozenset[int], frozenset[int]]]
+                       ) -> list[tuple[frozenset[int], frozenset[int]]] | None:
+    """The conditions under which a derived fact is *false*, as (pre, neg_pre) pairs.
+
+    The fact is false when every one of its axioms ``(pre, neg_pre)`` fails: some fact of
+    ``pre`` is false or some fact of ``neg_pre`` true. Multiplying out that conjunction of
+    clauses gives the negated axioms; None when there would be more than ``DNF_LIMIT``
+    (then the negative condition stays as it is, exact for search but invisible to relaxed
+    heuristics). No axiom at all: one empty condition, the fact is never derived.
+    """
+    clauses = [[(fact, False) for fact in sorted(pre)] + [(fact, True) for fact in sorted(neg)]
+               for pre, neg in axioms]
+    if math.prod(len(clause) for clause in clauses) > DNF_LIMIT:
+        return None
+    result = {}
+    for choice in itertools.product(*clauses):
+        pre = frozenset(f for f, positive in choice if positive)
+        neg = frozenset(f for f, positive in choice if not positive)
+        if pre.isdisjoint(neg):
+            result[pre, neg] = None
+    return list(result)

@@ -34,7 +34,7 @@ from typing import Callable
 from ..errors import GroundingLimit, PDDLError
 from ..pddl.model import TRUE, Action, Atom, Domain, Increase, Literal, Problem, TypedName
 from ..pddl.parser import undeclared_constants
-from .axioms import ConditionCompiler, layers
+from .axioms import ConditionCompiler, layers, negated_conditions
 from .normalize import (Conjunction, FlatEffect, ObjectsByType, bindings, disjunctive_normal_form,
                         flatten_effect, substitute)
 from .task import Axiom, ConditionalEffect, Operator, Task
@@ -316,14 +316,16 @@ class Grounder:
             operators.setdefault(key, op)
         ops = list(operators.values())
         goal, goal_neg = self._goal(ids, facts, ops)
+        derived = {i for f, i in ids.items() if f[0] in self.derived}
+        ground_axioms = list(axioms)
+        goal, goal_neg = _negate_derived(facts, ops, goal, goal_neg, ground_axioms, derived)
         task = Task(self.problem.name, facts,
                     frozenset(ids[f] for f in self.init if f in ids), goal, ops, goal_neg,
                     tuple(o.name for o in self.domain.constants + self.problem.objects),
-                    self.uses_costs, axioms=list(axioms),
-                    derived=frozenset(i for f, i in ids.items() if f[0] in self.derived))
+                    self.uses_costs, axioms=ground_axioms, derived=frozenset(derived))
         task.init = task.close(task.init)
         task.statistics.update(ground_time=time.perf_counter() - start,
-                               facts=len(facts), operators=len(ops), axioms=len(axioms))
+                               facts=len(facts), operators=len(ops), axioms=len(ground_axioms))
         return task
 
     def _axiom(self, rule: _Rule, binding: dict[str, str], ids) -> Axiom:
@@ -427,6 +429,44 @@ class Grounder:
             ops.append(Operator(f"(reach-goal-{k})", frozenset(pos), frozenset({reached_id}),
                                 frozenset(), 0.0, frozenset(neg), is_goal_test=True))
         return frozenset({reached_id}), frozenset()
+
+
+def _negate_derived(facts: list[str], ops: list[Operator], goal: frozenset[int],
+                    goal_neg: frozenset[int], axioms: list[Axiom], derived: set[int]):
+    """Give each derived fact that operators or the goal need false a positive twin.
+
+    The twin ``(not (d ...))`` is itself derived, one layer above d, by the negated axioms
+    of :func:`~sgkit.grounding.axioms.negated_conditions`; the conditions then ask for the
+    twin instead of the absence of d, which the relaxed heuristics can see. ``axioms`` is
+    extended and ``facts``, ``derived`` and the operators are changed in place; returns
+    the new (goal, goal_neg).
+    """
+    wanted = set(goal_neg) | {f for op in ops for f in op.neg_pre}
+    wanted |= {f for op in ops for effect in op.conditional for f in effect.neg_pre}
+    by_head: dict[int, list[Axiom]] = {f: [] for f in wanted & derived}
+    for axiom in axioms:
+        if axiom.head in by_head:
+            by_head[axiom.head].append(axiom)
+    twin = {}
+    for fact in sorted(by_head):
+        conditions = negated_conditions([(a.pre, a.neg_pre) for a in by_head[fact]])
+        if conditions is None:
+            continue
+        twin[fact] = len(facts)
+        facts.append(f"(not {facts[fact]})")
+        derived.add(twin[fact])
+        layer = 1 + max((a.layer for a in by_head[fact]), default=0)
+        axioms += [Axiom(twin[fact], pre, neg, layer) for pre, neg in conditions]
+
+    def swap(pre: frozenset[int], neg: frozenset[int]) -> tuple[frozenset[int], frozenset[int]]:
+        hit = neg & twin.keys()
+        return (pre | {twin[f] for f in hit}, neg - hit) if hit else (pre, neg)
+
+    for op in ops:
+        op.pre, op.neg_pre = swap(op.pre, op.neg_pre)
+        op.conditional = tuple(ConditionalEffect(*swap(e.pre, e.neg_pre), e.add, e.delete)
+                               for e in op.conditional)
+    return swap(goal, goal_neg)
 
 
 def _instantiator(terms: tuple[str, ...]):

@@ -115,43 +115,71 @@ class Task:
                                  for axiom in self.axioms]
 
     @cached_property
-    def _axiom_layers(self) -> list[tuple[list[Axiom], frozenset[int]]]:
-        """The axioms grouped by layer, lowest first, with the heads of each layer."""
-        by_layer: dict[int, list[Axiom]] = {}
-        for axiom in self.axioms:
-            by_layer.setdefault(axiom.layer, []).append(axiom)
-        return [(by_layer[k], frozenset(a.head for a in by_layer[k])) for k in sorted(by_layer)]
+    def _axiom_index(self) -> tuple:
+        """The axioms as flat lists for :meth:`close`: each one's head and layer, the count
+        of its conditions, the axioms each fact is a condition (or negative condition) of,
+        per layer the heads of condition-free axioms with how many such axioms each head
+        has, and the facts that are conditions of some axiom."""
+        n_layers = 1 + max((a.layer for a in self.axioms), default=0)
+        pre_of: dict[int, list[int]] = {}
+        neg_of: dict[int, list[int]] = {}
+        free: list[dict[int, int]] = [{} for _ in range(n_layers)]
+        for index, axiom in enumerate(self.axioms):
+            for fact in axiom.pre:
+                pre_of.setdefault(fact, []).append(index)
+            for fact in axiom.neg_pre:
+                neg_of.setdefault(fact, []).append(index)
+            if not axiom.pre:
+                heads = free[axiom.layer]
+                heads[axiom.head] = heads.get(axiom.head, 0) + 1
+        return ([a.head for a in self.axioms], [a.layer for a in self.axioms],
+                [len(a.pre) for a in self.axioms], pre_of, neg_of,
+                [(frozenset(heads), heads) for heads in free], frozenset(pre_of) | set(neg_of))
 
     def close(self, state: State) -> State:
         """``state`` with its derived facts recomputed from the others (a no-op without
-        axioms). Within a layer, an axiom waits for the count of its missing conditions to
-        drop to zero, as in a relaxed exploration, so each axiom is looked at a few times
-        rather than once per round."""
+        axioms).
+
+        As in a relaxed exploration, each axiom counts its conditions not yet true and
+        fires when the count reaches zero, unless a negative condition is true; facts are
+        derived layer by layer, so a negative condition is final before it is read. The
+        many condition-free axioms that compiled quantifiers produce (``(not (p x))`` for
+        one x each) are handled as sets: their heads all hold except those whose every
+        such axiom is blocked. So the work follows the facts true and their uses, not the
+        number of axioms."""
         if not self.axioms:
             return state
+        heads, layer_of, counts, pre_of, neg_of, free, used = self._axiom_index
+        missing = list(counts)
+        blocked = [0] * len(counts)
+        blocked_free: dict[int, int] = {}       # head -> its condition-free axioms blocked
+        ready: list[list[int]] = [[] for _ in free]
         true = set(state - self.derived)
-        for axioms, heads in self._axiom_layers:
-            waiting: dict[int, list[list]] = {}
-            ready = []
-            for axiom in axioms:
-                if not true.isdisjoint(axiom.neg_pre):
-                    continue
-                missing = axiom.pre - true
-                if not missing:
-                    ready.append(axiom.head)
-                elif missing <= heads:          # only this layer's heads can still appear
-                    counter = [len(missing), axiom.head]
-                    for fact in missing:
-                        waiting.setdefault(fact, []).append(counter)
-            while ready:
-                fact = ready.pop()
-                if fact in true:
-                    continue
-                true.add(fact)
-                for counter in waiting.get(fact, ()):
-                    counter[0] -= 1
-                    if counter[0] == 0:
-                        ready.append(counter[1])
+
+        def became_true(fact: int) -> None:
+            for index in pre_of.get(fact, ()):
+                missing[index] -= 1
+                if missing[index] == 0:
+                    ready[layer_of[index]].append(index)
+            for index in neg_of.get(fact, ()):
+                blocked[index] += 1
+                if blocked[index] == 1 and counts[index] == 0:
+                    blocked_free[heads[index]] = blocked_free.get(heads[index], 0) + 1
+
+        for fact in true:
+            became_true(fact)
+        for layer, (free_heads, free_count) in enumerate(free):
+            if free_heads:
+                exhausted = {h for h, n in blocked_free.items() if n == free_count.get(h)}
+                new = free_heads - exhausted - true
+                true |= new
+                for fact in new & used:
+                    became_true(fact)
+            for index in ready[layer]:          # the list grows while it is read
+                head = heads[index]
+                if not blocked[index] and head not in true:
+                    true.add(head)
+                    became_true(head)
         return frozenset(true)
 
     def apply(self, op: Operator, state: State) -> State:

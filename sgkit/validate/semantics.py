@@ -11,6 +11,10 @@ The representation is the textbook one. A *state* is a frozenset of ground
 (the closed-world assumption of thesis 2.1.1). A *binding* maps the variables in scope
 (``?x``) to object names. Formulas are evaluated by structural recursion, and a quantifier
 ranges over the objects of its variable's type, found once per type by :class:`World`.
+
+Derived predicates (PDDL 2.2) are read the same direct way: :func:`derive` recomputes them
+in every state, stratum by stratum, by evaluating each rule's body for every binding of its
+head until nothing new appears (the textbook least fixed point, slow and obviously right).
 """
 
 from __future__ import annotations
@@ -19,9 +23,10 @@ from dataclasses import dataclass, field
 from itertools import product
 from typing import Iterator
 
-from ..pddl.model import (ROOT_TYPE, And, AndEffect, Atom, Domain, Effect, Exists, Forall,
-                          ForallEffect, Formula, Imply, Increase, Literal, Not, Or, Problem,
-                          TypedName, When)
+from ..errors import PDDLError
+from ..pddl.model import (ROOT_TYPE, And, AndEffect, Atom, DerivedRule, Domain, Effect, Exists,
+                          Forall, ForallEffect, Formula, Imply, Increase, Literal, Not, Or,
+                          Problem, TypedName, When)
 
 State = frozenset[Atom]
 Binding = dict[str, str]
@@ -102,6 +107,69 @@ def holds(formula: Formula, state: State, binding: Binding, world: World) -> boo
         case Forall(variables, body):
             return all(holds(body, state, b, world) for b in world.bindings(variables, binding))
     raise TypeError(f"not a formula: {formula!r}")
+
+
+def _uses(formula: Formula, positive: bool = True) -> Iterator[tuple[str, bool]]:
+    """Each predicate the formula mentions, with whether it occurs under no negation."""
+    match formula:
+        case Atom(predicate):
+            yield predicate, positive
+        case Not(inner):
+            yield from _uses(inner, not positive)
+        case And(parts) | Or(parts):
+            for part in parts:
+                yield from _uses(part, positive)
+        case Imply(condition, consequence):
+            yield from _uses(condition, not positive)
+            yield from _uses(consequence, positive)
+        case Exists(_, body) | Forall(_, body):
+            yield from _uses(body, positive)
+
+
+def strata(domain: Domain) -> list[list[DerivedRule]]:
+    """The derived rules grouped so that a rule only negates predicates of earlier groups.
+
+    A predicate's stratum is at least that of every derived predicate its rules use, and
+    more than that of every one they negate; raising strata until that holds ends within
+    as many rounds as there are predicates, unless some predicate depends on its own
+    negation (then the rules have no meaning and the domain is refused).
+    """
+    names = domain.derived_predicates
+    level = dict.fromkeys(names, 0)
+    for _ in range(len(names) + 1):
+        changed = False
+        for rule in domain.derived:
+            for predicate, positive in _uses(rule.body):
+                if predicate in names:
+                    need = level[predicate] + (0 if positive else 1)
+                    if need > level[rule.name]:
+                        level[rule.name], changed = need, True
+        if not changed:
+            return [[r for r in domain.derived if level[r.name] == k]
+                    for k in sorted(set(level.values()))]
+    raise PDDLError("the derived predicates are not stratified (one depends on its own "
+                    "negation)")
+
+
+def derive(state: State, domain: Domain, world: World,
+           layers: list[list[DerivedRule]] | None = None) -> State:
+    """``state`` with its derived atoms recomputed from the others (PDDL 2.2 semantics).
+
+    ``layers`` are :func:`strata` of the domain, passed in by callers that derive often.
+    """
+    if not domain.derived:
+        return state
+    names = domain.derived_predicates
+    current = frozenset(atom for atom in state if atom.predicate not in names)
+    for rules in layers if layers is not None else strata(domain):
+        while True:
+            new = {ground(rule.head, b) for rule in rules
+                   for b in world.bindings(rule.parameters, {})
+                   if ground(rule.head, b) not in current and holds(rule.body, current, b, world)}
+            if not new:
+                break
+            current |= new
+    return current
 
 
 @dataclass

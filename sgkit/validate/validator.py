@@ -28,7 +28,7 @@ from ..pddl.writer import formula as formula_text
 from .plans import read_step, step_text
 from .safety import SafetyConstraint
 from .semantics import (Binding, Changes, State, UndefinedValue, World, collect, conjuncts,
-                        holds, substitute)
+                        derive, holds, strata, substitute)
 
 
 class StepError(Exception):
@@ -111,13 +111,15 @@ def validate_plan(domain: Domain, problem: Problem, plan: list[str],
     """Replay ``plan`` from the initial state and report validity, cost and the metrics.
 
     The cost is the sum of the ``(increase (total-cost) ...)`` effects when the problem has
-    a metric and the number of steps otherwise, as in Fast Downward. An unknown action or
+    a metric and the number of steps otherwise, as in Fast Downward. Derived predicates
+    are recomputed in every state (:func:`~.semantics.derive`). An unknown action or
     object, a wrong arity or a false precondition ends the replay at that step; the goal,
     partial completion and "final" constraints are then judged in the last state reached.
     """
     world = World(domain, problem)
     actions = {action.name: action for action in domain.actions}
-    state: State = frozenset(problem.init)
+    layers = strata(domain)
+    state: State = derive(frozenset(problem.init), domain, world, layers)
     judged = [c for c in constraints if holds(c.formula, state, {}, world)]
     always = [c for c in judged if c.when == "always"]
     violated: set[str] = set()
@@ -130,7 +132,7 @@ def validate_plan(domain: Domain, problem: Problem, plan: list[str],
             shown = step_text(*parsed) if parsed else repr(step)
             failed_step, failure = index, f"step {index} {shown}: {error}"
             break
-        state = changes.applied_to(state)
+        state = derive(changes.applied_to(state), domain, world, layers)
         cost += changes.cost if world.counts_costs else 1.0
         violated |= {c.name for c in always if not holds(c.formula, state, {}, world)}
     violated |= {c.name for c in judged
