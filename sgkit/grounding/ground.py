@@ -433,35 +433,44 @@ class Grounder:
 
 def _negate_derived(facts: list[str], ops: list[Operator], goal: frozenset[int],
                     goal_neg: frozenset[int], axioms: list[Axiom], derived: set[int]):
-    """Give each derived fact that operators or the goal need false a positive twin.
+    """Give each derived fact that is needed false a positive twin.
 
     The twin ``(not (d ...))`` is itself derived, one layer above d, by the negated axioms
-    of :func:`~sgkit.grounding.axioms.negated_conditions`; the conditions then ask for the
-    twin instead of the absence of d, which the relaxed heuristics can see. ``axioms`` is
-    extended and ``facts``, ``derived`` and the operators are changed in place; returns
-    the new (goal, goal_neg).
+    of :func:`~sgkit.grounding.axioms.negated_conditions`: read on the final values of the
+    layers below, it is exactly "d is false". Conditions (of operators, effects, the goal
+    and other axioms) then ask for the twin instead of the absence of d, which relaxed
+    heuristics can see; the twins' own negative conditions on derived facts get twins in
+    turn. ``axioms`` is extended, ``facts``, ``derived`` and the operators are changed in
+    place; returns the new (goal, goal_neg).
     """
-    wanted = set(goal_neg) | {f for op in ops for f in op.neg_pre}
-    wanted |= {f for op in ops for effect in op.conditional for f in effect.neg_pre}
-    by_head: dict[int, list[Axiom]] = {f: [] for f in wanted & derived}
+    by_head: dict[int, list[Axiom]] = {}
     for axiom in axioms:
-        if axiom.head in by_head:
-            by_head[axiom.head].append(axiom)
-    twin = {}
-    for fact in sorted(by_head):
-        conditions = negated_conditions([(a.pre, a.neg_pre) for a in by_head[fact]])
+        by_head.setdefault(axiom.head, []).append(axiom)
+    todo = set(goal_neg) | {f for op in ops for f in op.neg_pre}
+    todo |= {f for op in ops for effect in op.conditional for f in effect.neg_pre}
+    todo |= {f for axiom in axioms for f in axiom.neg_pre}
+    todo &= derived
+    twin: dict[int, int] = {}
+    new_axioms: list[Axiom] = []
+    while todo:
+        fact = min(todo)
+        todo.discard(fact)
+        own = by_head.get(fact, [])
+        conditions = negated_conditions([(a.pre, a.neg_pre) for a in own])
         if conditions is None:
             continue
         twin[fact] = len(facts)
         facts.append(f"(not {facts[fact]})")
         derived.add(twin[fact])
-        layer = 1 + max((a.layer for a in by_head[fact]), default=0)
-        axioms += [Axiom(twin[fact], pre, neg, layer) for pre, neg in conditions]
+        layer = 1 + max((a.layer for a in own), default=0)
+        new_axioms += [Axiom(twin[fact], pre, neg, layer) for pre, neg in conditions]
+        todo |= {f for _, neg in conditions for f in neg if f in derived and f not in twin}
 
     def swap(pre: frozenset[int], neg: frozenset[int]) -> tuple[frozenset[int], frozenset[int]]:
         hit = neg & twin.keys()
         return (pre | {twin[f] for f in hit}, neg - hit) if hit else (pre, neg)
 
+    axioms[:] = [Axiom(a.head, *swap(a.pre, a.neg_pre), a.layer) for a in axioms + new_axioms]
     for op in ops:
         op.pre, op.neg_pre = swap(op.pre, op.neg_pre)
         op.conditional = tuple(ConditionalEffect(*swap(e.pre, e.neg_pre), e.add, e.delete)
