@@ -35,8 +35,9 @@ GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guida
 MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
                 "agenda"]
 EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
-DEFAULT_MEMORY_MB = 4096        # address space of `plan` and `check`; sgkit plan uses ~0.1 GB
-CHECK_TIMEOUT = 60.0            # seconds `check` may spend grounding by default
+DEFAULT_MEMORY_MB = 4096        # growth of the address space of `plan`, `check` (sgkit plan: ~0.1 GB)
+CHECK_TIMEOUT = 60.0            # seconds `check` may take by default
+EXIT_MARGIN = 0.2               # seconds `check` keeps to stop its child, print and exit
 
 
 class _ArgumentParser(argparse.ArgumentParser):
@@ -56,11 +57,16 @@ def _print_json(data: dict) -> None:
 
 @contextmanager
 def memory_bound(megabytes: int) -> Iterator[None]:
-    """Cap this process's address space, so that an exploding grounding raises MemoryError
-    (reported as a limit, exit 1) instead of swapping the machine; the previous limit is
-    restored afterwards (tests call :func:`main` in their own process)."""
+    """Let this process's address space grow by at most ``megabytes``, so that an exploding
+    grounding raises MemoryError (reported as a limit, exit 1) instead of swapping the
+    machine. The bound is on growth, not the total, because tests call :func:`main` in a
+    process that may already hold torch; the previous limit is restored afterwards."""
+    with open("/proc/self/statm") as statm:           # first field: size in pages
+        size = int(statm.read().split()[0]) * resource.getpagesize()
     soft, hard = resource.getrlimit(resource.RLIMIT_AS)
-    limit = megabytes * 2**20 if hard == resource.RLIM_INFINITY else min(megabytes * 2**20, hard)
+    limit = size + megabytes * 2**20
+    if hard != resource.RLIM_INFINITY:
+        limit = min(limit, hard)
     resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
     try:
         yield
@@ -158,16 +164,17 @@ def _named_formula(text: str) -> tuple[str, str]:
 # --- sgkit check ---------------------------------------------------------------------------
 
 def check_command(args: argparse.Namespace) -> int:
-    """Parse, ground within ``--timeout`` and ``--memory``, and summarise; exit 1 at a limit."""
-    with memory_bound(args.memory):
-        return _check(args)
+    """Parse, ground within ``--timeout`` and ``--memory``, and summarise; exit 1 at a limit.
 
-
-def _check(args: argparse.Namespace) -> int:
+    Grounding runs in a forked child process: the parent waits at most until shortly
+    before the deadline (counted from the start of :func:`main`) and then kills it, so
+    ``check`` never overruns ``--timeout``, not even by the time it would take to free
+    what an exploding grounding had built.
+    """
+    from .domains.pddlgym import load
     from .pddl.lexer import read_sexpr
     from .pddl.parser import Parser, read_text
 
-    start = time.perf_counter()
     parser = Parser(args.domain)
     domain = parser.domain(read_sexpr(read_text(args.domain), args.domain))
     summary: dict = {"domain": domain.name, "requirements": list(domain.requirements),
@@ -178,24 +185,18 @@ def _check(args: argparse.Namespace) -> int:
     warnings = list(parser.warnings)
     limit = None
     if args.problem:
-        from .domains.pddlgym import load
-        from .grounding import ground
-
         domain, problem = load(args.domain, args.problem)
         summary.update(problem=problem.name, objects=len(problem.objects),
                        init_facts=len(problem.init))
-        remaining = (None if args.timeout is None
-                     else max(0.0, args.timeout - (time.perf_counter() - start)))
-        try:
-            task = ground(domain, problem, remaining)
-        except GroundingLimit as reached:
-            limit = reached.reason
+        remaining = (None if args.timeout is None else
+                     max(0.0, args.timeout - EXIT_MARGIN - (time.perf_counter() - args.started)))
+        kind, value = _ground_in_child(domain, problem, remaining, args.memory)
+        if kind == "internal":
+            raise RuntimeError(value)
+        if kind == "limit":
+            limit = summary["limit"] = value
         else:
-            summary.update(ground_facts=len(task.facts), ground_operators=len(task.operators),
-                           derived_facts=len(task.derived), axioms=len(task.axioms),
-                           grounding_time=round(task.statistics["ground_time"], 4))
-    if limit is not None:
-        summary["limit"] = limit
+            summary.update(value)
     if args.json:
         _print_json({**summary, "warnings": warnings})
     else:
@@ -207,6 +208,46 @@ def _check(args: argparse.Namespace) -> int:
         if limit is not None:
             print(f"sgkit: {limit}", file=sys.stderr)
     return EXIT_OK if limit is None else EXIT_NO
+
+
+def _ground_in_child(domain, problem, timeout: float | None, memory: int) -> tuple[str, object]:
+    """Ground in a forked process within the limits: ("ok", counts), ("limit", reason) or
+    ("internal", message)."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    receive, send = context.Pipe(duplex=False)
+    child = context.Process(target=_ground_and_send, args=(domain, problem, timeout, memory, send))
+    child.start()
+    send.close()
+    try:
+        if receive.poll(timeout):
+            return receive.recv()
+        return "limit", "timeout while grounding"
+    except EOFError:
+        return "internal", "the grounding process ended without an answer"
+    finally:       # not joined: the kernel tears a big child down while the parent goes on
+        child.kill()
+
+
+def _ground_and_send(domain, problem, timeout: float | None, memory: int, send) -> None:
+    """The child's side of :func:`_ground_in_child`; exits without freeing anything."""
+    from .grounding import ground
+
+    try:
+        with memory_bound(memory):
+            task = ground(domain, problem, timeout)
+            send.send(("ok", {"ground_facts": len(task.facts),
+                              "ground_operators": len(task.operators),
+                              "derived_facts": len(task.derived), "axioms": len(task.axioms),
+                              "grounding_time": round(task.statistics["ground_time"], 4)}))
+    except GroundingLimit as reached:
+        send.send(("limit", reached.reason))
+    except Exception as error:   # reported by the parent as an internal error
+        send.send(("internal", f"{type(error).__name__}: {error}"))
+    finally:
+        send.close()
+        os._exit(0)
 
 
 # --- sgkit sgplan generate -------------------------------------------------------------------
@@ -286,7 +327,7 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--timeout", type=float, default=None, help="seconds (parse+ground+search)")
     plan.add_argument("--node-limit", type=int, default=None, help="maximum expansions")
     plan.add_argument("--memory", type=_positive, default=DEFAULT_MEMORY_MB, metavar="MB",
-                      help=f"address-space bound (default {DEFAULT_MEMORY_MB} MB)")
+                      help=f"memory the command may add (default {DEFAULT_MEMORY_MB} MB)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
     guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
@@ -316,7 +357,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--timeout", type=float, default=CHECK_TIMEOUT,
                        help=f"seconds for parsing and grounding (default {CHECK_TIMEOUT:g})")
     check.add_argument("--memory", type=_positive, default=DEFAULT_MEMORY_MB, metavar="MB",
-                       help=f"address-space bound (default {DEFAULT_MEMORY_MB} MB)")
+                       help=f"memory the command may add (default {DEFAULT_MEMORY_MB} MB)")
     check.add_argument("--json", action="store_true")
     check.set_defaults(run=check_command)
 
@@ -362,8 +403,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    started = time.perf_counter()
     parser = build_parser()
     args, rest = parser.parse_known_args(argv)
+    args.started = started
     if getattr(args, "passthrough", False):     # train and bench parse their own options
         args.arguments = rest
     elif rest:

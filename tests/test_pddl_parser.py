@@ -123,7 +123,7 @@ def _check_pddlgym(root: Path, problems_per_folder: int | None) -> tuple[int, in
 
 def test_every_pddlgym_domain_and_sample_problems_parse_and_round_trip(pddlgym_dir):
     domains, problems = _check_pddlgym(pddlgym_dir, problems_per_folder=3)
-    assert domains == 70 and problems > 300
+    assert domains == 71 and problems > 300
 
 
 @pytest.mark.slow
@@ -132,7 +132,7 @@ def test_every_pddlgym_problem_parses_and_round_trips(pddlgym_dir):
     accepted = [d.stem for d in _domains(pddlgym_dir) if d.stem not in REFUSED]
     shipped = sum(len(list((pddlgym_dir / folder).glob("*.pddl")))
                   for name in accepted for folder in (name, f"{name}_test"))
-    assert domains == 70 and problems == shipped > 2800
+    assert domains == 71 and problems == shipped > 2800
 
 
 def test_alfred_domain_names_undeclared_constants_resolved_by_problems(alfred_file):

@@ -226,8 +226,7 @@ class Grounder:
                         reached.add(new)
                         queue.append(new)
         while queue:
-            if len(instances) % 256 == 0:
-                self.check_time()
+            self.check_time()
             fact = queue.popleft()
             predicate, args = fact
             for positions, table in index_by_predicate.get(predicate, ()):
@@ -237,7 +236,9 @@ class Grounder:
                 start = _unify(rule.positive[i][1], args, {})
                 if start is None:
                     continue
-                for binding in self._join(rule, plans[r, i], start, index):
+                for k, binding in enumerate(self._join(rule, plans[r, i], start, index)):
+                    if k % 4096 == 4095:
+                        self.check_time()
                     key = (r, tuple(binding[v] for v in rule.variables))
                     if key in found or not self._constraints_hold(rule, binding):
                         continue
@@ -263,6 +264,8 @@ class Grounder:
                     new = _unify(terms, args, binding)
                     if new is not None:
                         extended.append(new)
+                        if len(extended) % 4096 == 0:       # a join can be huge
+                            self.check_time()
             partial = extended
         return partial
 
