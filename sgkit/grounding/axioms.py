@@ -80,12 +80,13 @@ class ConditionCompiler:
             return min(_CAP, sum(self.size(p, expand_exists) for p in f.parts))
         if isinstance(f, And):
             return min(_CAP, math.prod(self.size(p, expand_exists) for p in f.parts))
-        if isinstance(f, Forall):       # one copy of the body per binding, conjoined
-            return 1 if self.size(f.body, True) == 1 else _CAP
-        if not expand_exists:           # exists: new parameters for the join
-            return self.size(f.body, False)
         count = math.prod(len({o for t in v.types for o in self.objects.get(t, [])})
                           for v in f.variables)
+        if isinstance(f, Forall):       # one copy of the body per binding, conjoined
+            body = self.size(f.body, True)
+            return 1 if body == 1 else _CAP if count >= _CAP.bit_length() else min(_CAP, body ** count)
+        if not expand_exists:           # exists: new parameters for the join
+            return self.size(f.body, False)
         return min(_CAP, count * self.size(f.body, True))
 
     def condition(self, formula: Formula, scope: dict[str, TypedName],
