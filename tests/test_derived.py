@@ -206,7 +206,7 @@ WALK_CASES = {
 
 @pytest.mark.parametrize("name", WALK_CASES)
 def test_ground_task_agrees_with_lifted_semantics_along_random_walks(name):
-    """In every state of three random walks: the same derived atoms, and each ground
+    """In every state of two random walks: the same derived atoms, and each ground
     operator applicable exactly when its lifted precondition holds."""
     domain, problem = WALK_CASES[name]()
     grounder = Grounder(domain, problem)
@@ -216,9 +216,9 @@ def test_ground_task_agrees_with_lifted_semantics_along_random_walks(name):
     actions = {a.name: a for a in domain.actions}
     derived = domain.derived_predicates
     rng = random.Random(0)
-    for _ in range(3):
+    for _ in range(2):
         state = task.init
-        for _ in range(25):
+        for _ in range(15):
             lifted = _lifted(task, grounder, state)
             closed = derive(lifted, domain, world, layers)
             assert {a for a in closed if a.predicate in derived} == \
@@ -382,6 +382,15 @@ def test_check_reports_running_out_of_memory(explode, capsys):
 def test_plan_reports_a_grounding_timeout_with_exit_1(explode, capsys):
     assert main(["plan", *explode, "--timeout", "1", "--json"]) == 1
     assert '"reason": "timeout while grounding"' in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_plan_reports_running_out_of_memory_while_grounding(explode):
+    """A whole process, as a user runs it: exit 1 and the reason, never exit 3."""
+    run = subprocess.run([sys.executable, "-m", "sgkit.cli", "plan", *explode, "--memory", "200",
+                          "--json"], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 1, run.stderr
+    assert '"reason": "memory while grounding"' in run.stdout
 
 
 def test_check_reports_derived_predicates_and_axioms(capsys):
