@@ -225,8 +225,9 @@ class Task:
                     yield op
 
     def successors(self, state: State) -> Iterator[tuple[Operator, State]]:
+        close = self.close if self.axioms else None    # no call per successor without axioms
         for op in self.applicable(state):
-            yield op, self.close(op.apply(state))
+            yield op, close(op.apply(state)) if close else op.apply(state)
 
     def describe(self, state: State) -> list[str]:
         """The facts true in ``state``, by name, sorted."""
