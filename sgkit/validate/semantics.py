@@ -162,13 +162,15 @@ def derive(state: State, domain: Domain, world: World,
     names = domain.derived_predicates
     current = frozenset(atom for atom in state if atom.predicate not in names)
     for rules in layers if layers is not None else strata(domain):
+        heads = {rule.name for rule in rules}
+        recursive = any(p in heads for rule in rules for p, _ in _uses(rule.body))
         while True:
             new = {ground(rule.head, b) for rule in rules
                    for b in world.bindings(rule.parameters, {})
                    if ground(rule.head, b) not in current and holds(rule.body, current, b, world)}
-            if not new:
-                break
             current |= new
+            if not new or not recursive:      # without recursion one round is the fixpoint
+                break
     return current
 
 
