@@ -166,7 +166,7 @@ class Task:
                 if blocked[index] == 1 and counts[index] == 0:
                     blocked_free[heads[index]] = blocked_free.get(heads[index], 0) + 1
 
-        for fact in true:
+        for fact in true & used:
             became_true(fact)
         for layer, (free_heads, free_count) in enumerate(free):
             if free_heads:
