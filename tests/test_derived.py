@@ -399,3 +399,16 @@ def test_check_reports_derived_predicates_and_axioms(capsys):
     out = capsys.readouterr().out
     assert '"derived_predicates": ["blocked", "blocked-trans"]' in out
     assert re.search(r'"axioms": [1-9]\d*', out) and re.search(r'"derived_facts": [1-9]', out)
+
+
+def test_a_recursive_fact_needed_false_is_exact_on_a_cycle():
+    """n2 and n3 reach each other but not n1: (isolated n1) holds, though (reach n2 n1)
+    and (reach n3 n1) are each false only because the other is (a twin of a recursive
+    fact would wrongly stay underivable here)."""
+    domain, _ = paths()
+    problem = parse_problem(PATHS_PROBLEM.replace(
+        "(open n4 n1)", "(edge n3 n2) (open n2 n3) (open n3 n2)"), domain)
+    task = ground(domain, problem)
+    assert "(isolated n1)" in task.describe(task.init)
+    cut = next(op for op in task.operators if op.name == "(cut n2 n3)")
+    assert cut.applicable(task.init)          # (not (isolated n2)): n3 reaches n2

@@ -320,8 +320,10 @@ class Grounder:
         ops = list(operators.values())
         goal, goal_neg = self._goal(ids, facts, ops)
         derived = {i for f, i in ids.items() if f[0] in self.derived}
+        recursive = self._recursive()
         ground_axioms = list(axioms)
-        goal, goal_neg = _negate_derived(facts, ops, goal, goal_neg, ground_axioms, derived)
+        goal, goal_neg = _negate_derived(facts, ops, goal, goal_neg, ground_axioms, derived,
+                                         {i for f, i in ids.items() if f[0] in recursive})
         task = Task(self.problem.name, facts,
                     frozenset(ids[f] for f in self.init if f in ids), goal, ops, goal_neg,
                     tuple(o.name for o in self.domain.constants + self.problem.objects),
@@ -330,6 +332,25 @@ class Grounder:
         task.statistics.update(ground_time=time.perf_counter() - start,
                                facts=len(facts), operators=len(ops), axioms=len(ground_axioms))
         return task
+
+    def _recursive(self) -> set[str]:
+        """The derived predicates that depend positively on themselves (through others)."""
+        uses: dict[str, set[str]] = {}
+        for rule in self.rules:
+            if rule.is_axiom:
+                uses.setdefault(rule.action_name, set()).update(
+                    p for p, _ in rule.positive if p in self.derived)
+
+        def reaches(start: str) -> set[str]:
+            seen, todo = set(), list(uses.get(start, ()))
+            while todo:
+                p = todo.pop()
+                if p not in seen:
+                    seen.add(p)
+                    todo += uses.get(p, ())
+            return seen
+
+        return {p for p in uses if p in reaches(p)}
 
     def _axiom(self, rule: _Rule, binding: dict[str, str], ids) -> Axiom:
         """A derived rule's instance; its negative conditions on unreachable facts hold."""
@@ -435,7 +456,8 @@ class Grounder:
 
 
 def _negate_derived(facts: list[str], ops: list[Operator], goal: frozenset[int],
-                    goal_neg: frozenset[int], axioms: list[Axiom], derived: set[int]):
+                    goal_neg: frozenset[int], axioms: list[Axiom], derived: set[int],
+                    recursive: set[int]):
     """Give each derived fact that is needed false a positive twin.
 
     The twin ``(not (d ...))`` is itself derived, one layer above d, by the negated axioms
@@ -443,8 +465,10 @@ def _negate_derived(facts: list[str], ops: list[Operator], goal: frozenset[int],
     layers below, it is exactly "d is false". Conditions (of operators, effects, the goal
     and other axioms) then ask for the twin instead of the absence of d, which relaxed
     heuristics can see; the twins' own negative conditions on derived facts get twins in
-    turn. ``axioms`` is extended, ``facts``, ``derived`` and the operators are changed in
-    place; returns the new (goal, goal_neg).
+    turn. Facts of ``recursive`` predicates get none: twins of facts that derive each other
+    would need each other, and the least fixed point would leave them all false. So twins
+    never form a cycle. ``axioms`` is extended, ``facts``, ``derived`` and the operators are
+    changed in place; returns the new (goal, goal_neg).
     """
     by_head: dict[int, list[Axiom]] = {}
     for axiom in axioms:
@@ -452,7 +476,7 @@ def _negate_derived(facts: list[str], ops: list[Operator], goal: frozenset[int],
     todo = set(goal_neg) | {f for op in ops for f in op.neg_pre}
     todo |= {f for op in ops for effect in op.conditional for f in effect.neg_pre}
     todo |= {f for axiom in axioms for f in axiom.neg_pre}
-    todo &= derived
+    todo &= derived - recursive
     twin: dict[int, int] = {}
     new_axioms: list[Axiom] = []
     while todo:
@@ -467,7 +491,8 @@ def _negate_derived(facts: list[str], ops: list[Operator], goal: frozenset[int],
         derived.add(twin[fact])
         layer = 1 + max((a.layer for a in own), default=0)
         new_axioms += [Axiom(twin[fact], pre, neg, layer) for pre, neg in conditions]
-        todo |= {f for _, neg in conditions for f in neg if f in derived and f not in twin}
+        todo |= {f for _, neg in conditions for f in neg
+                 if f in derived and f not in twin and f not in recursive}
 
     def swap(pre: frozenset[int], neg: frozenset[int]) -> tuple[frozenset[int], frozenset[int]]:
         hit = neg & twin.keys()
