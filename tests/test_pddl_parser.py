@@ -80,9 +80,8 @@ def test_writer_round_trips_the_feature_domain():
 # --- real files ------------------------------------------------------------------------
 
 # PDDLGym files that sgkit must refuse, and why: each is either malformed or uses a feature
-# outside sgkit's list (probabilistic effects, derived predicates).
+# outside sgkit's list (probabilistic effects).
 REFUSED = {
-    "derivedblocks": (UnsupportedFeature, ":derived"),
     "easygripper": (PDDLError, "expected a variable"),        # '?obj -ball': a typo in the file
     "explodingblocks": (UnsupportedFeature, "probabilistic"),
     "manyexplodingblockssmallpiles": (UnsupportedFeature, "probabilistic"),
@@ -125,7 +124,7 @@ def _check_pddlgym(root: Path, problems_per_folder: int | None) -> tuple[int, in
 
 def test_every_pddlgym_domain_and_sample_problems_parse_and_round_trip(pddlgym_dir):
     domains, problems = _check_pddlgym(pddlgym_dir, problems_per_folder=3)
-    assert domains == 70 and problems > 300
+    assert domains == 71 and problems > 300
 
 
 @pytest.mark.slow
@@ -134,7 +133,7 @@ def test_every_pddlgym_problem_parses_and_round_trips(pddlgym_dir):
     accepted = [d.stem for d in _domains(pddlgym_dir) if d.stem not in REFUSED]
     shipped = sum(len(list((pddlgym_dir / folder).glob("*.pddl")))
                   for name in accepted for folder in (name, f"{name}_test"))
-    assert domains == 70 and problems == shipped > 2800
+    assert domains == 71 and problems == shipped > 2800
 
 
 def test_alfred_domain_names_undeclared_constants_resolved_by_problems(alfred_file):

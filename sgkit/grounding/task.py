@@ -7,6 +7,12 @@ does millions of times cheap and obvious:
 
 * ``op.applicable(state)`` is ``op.pre <= state and state.isdisjoint(op.neg_pre)``;
 * ``op.apply(state)`` is ``(state - op.delete) | op.add`` (plus conditional effects).
+
+Derived predicates (PDDL 2.2) add *axioms*: a derived fact is true exactly when some axiom
+for it fires, in the least fixed point computed layer by layer (``not`` read as failure to
+derive a fact of a lower layer). Every state search sees is *closed* under the axioms:
+:meth:`Task.close` recomputes the derived facts from the others, and
+:meth:`Task.successors` and :meth:`Task.apply` close every successor.
 """
 
 from __future__ import annotations
@@ -26,6 +32,25 @@ class ConditionalEffect:
     neg_pre: frozenset[int]
     add: frozenset[int]
     delete: frozenset[int]
+
+
+@dataclass(frozen=True)
+class Axiom:
+    """A ground derived-predicate rule: ``head`` holds if ``pre`` hold and ``neg_pre`` do not.
+
+    ``layer`` is the head's stratum: ``neg_pre`` only names facts of lower layers (or facts
+    actions change), so they are final when this layer is evaluated.
+    """
+
+    head: int
+    pre: frozenset[int]
+    neg_pre: frozenset[int]
+    layer: int
+
+    def operator(self, name: str) -> "Operator":
+        """The axiom as relaxed heuristics see it: a zero-cost operator ``pre -> {head}``,
+        its negative conditions dropped (as Fast Downward's heuristics do)."""
+        return Operator(name, self.pre, frozenset({self.head}), frozenset(), 0.0)
 
 
 @dataclass(eq=False, slots=True)
@@ -79,6 +104,87 @@ class Task:
     objects: tuple[str, ...] = ()
     uses_costs: bool = False
     statistics: dict[str, float] = field(default_factory=dict)
+    axioms: list[Axiom] = field(default_factory=list)
+    derived: frozenset[int] = frozenset()      # the ids of derived facts
+
+    @cached_property
+    def relaxed_operators(self) -> list[Operator]:
+        """The operators followed by the axioms as zero-cost operators: what the relaxed
+        heuristics explore. Indices below ``len(self.operators)`` are real operators."""
+        return self.operators + [axiom.operator(f"(axiom {self.facts[axiom.head]})")
+                                 for axiom in self.axioms]
+
+    @cached_property
+    def _axiom_index(self) -> tuple:
+        """The axioms as flat lists for :meth:`close`: each one's head and layer, the count
+        of its conditions, the axioms each fact is a condition (or negative condition) of,
+        per layer the heads of condition-free axioms with how many such axioms each head
+        has, and the facts that are conditions of some axiom."""
+        n_layers = 1 + max((a.layer for a in self.axioms), default=0)
+        pre_of: dict[int, list[int]] = {}
+        neg_of: dict[int, list[int]] = {}
+        free: list[dict[int, int]] = [{} for _ in range(n_layers)]
+        for index, axiom in enumerate(self.axioms):
+            for fact in axiom.pre:
+                pre_of.setdefault(fact, []).append(index)
+            for fact in axiom.neg_pre:
+                neg_of.setdefault(fact, []).append(index)
+            if not axiom.pre:
+                heads = free[axiom.layer]
+                heads[axiom.head] = heads.get(axiom.head, 0) + 1
+        return ([a.head for a in self.axioms], [a.layer for a in self.axioms],
+                [len(a.pre) for a in self.axioms], pre_of, neg_of,
+                [(frozenset(heads), heads) for heads in free], frozenset(pre_of) | set(neg_of))
+
+    def close(self, state: State) -> State:
+        """``state`` with its derived facts recomputed from the others (a no-op without
+        axioms).
+
+        As in a relaxed exploration, each axiom counts its conditions not yet true and
+        fires when the count reaches zero, unless a negative condition is true; facts are
+        derived layer by layer, so a negative condition is final before it is read. The
+        many condition-free axioms that compiled quantifiers produce (``(not (p x))`` for
+        one x each) are handled as sets: their heads all hold except those whose every
+        such axiom is blocked. So the work follows the facts true and their uses, not the
+        number of axioms."""
+        if not self.axioms:
+            return state
+        heads, layer_of, counts, pre_of, neg_of, free, used = self._axiom_index
+        missing = list(counts)
+        blocked = [0] * len(counts)
+        blocked_free: dict[int, int] = {}       # head -> its condition-free axioms blocked
+        ready: list[list[int]] = [[] for _ in free]
+        true = set(state - self.derived)
+
+        def became_true(fact: int) -> None:
+            for index in pre_of.get(fact, ()):
+                missing[index] -= 1
+                if missing[index] == 0:
+                    ready[layer_of[index]].append(index)
+            for index in neg_of.get(fact, ()):
+                blocked[index] += 1
+                if blocked[index] == 1 and counts[index] == 0:
+                    blocked_free[heads[index]] = blocked_free.get(heads[index], 0) + 1
+
+        for fact in true & used:
+            became_true(fact)
+        for layer, (free_heads, free_count) in enumerate(free):
+            if free_heads:
+                exhausted = {h for h, n in blocked_free.items() if n == free_count.get(h)}
+                new = free_heads - exhausted - true
+                true |= new
+                for fact in new & used:
+                    became_true(fact)
+            for index in ready[layer]:          # the list grows while it is read
+                head = heads[index]
+                if not blocked[index] and head not in true:
+                    true.add(head)
+                    became_true(head)
+        return frozenset(true)
+
+    def apply(self, op: Operator, state: State) -> State:
+        """The successor of ``state`` by ``op``, closed under the axioms."""
+        return self.close(op.apply(state))
 
     @cached_property
     def fact_index(self) -> dict[str, int]:
@@ -119,8 +225,9 @@ class Task:
                     yield op
 
     def successors(self, state: State) -> Iterator[tuple[Operator, State]]:
+        close = self.close if self.axioms else None    # no call per successor without axioms
         for op in self.applicable(state):
-            yield op, op.apply(state)
+            yield op, close(op.apply(state)) if close else op.apply(state)
 
     def describe(self, state: State) -> list[str]:
         """The facts true in ``state``, by name, sorted."""
