@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Iterator
 
+from .successors import SuccessorGenerator
+
 State = frozenset  # frozenset[int]: the ids of the facts that are true
 
 
@@ -88,35 +90,13 @@ class Task:
         return self.goal <= state and state.isdisjoint(self.goal_neg)
 
     @cached_property
-    def _operators_by_trigger(self) -> tuple[dict[int, list[Operator]], list[Operator]]:
-        """Each operator filed under one of its preconditions, the rarest one.
-
-        A state then only has to look at the operators filed under its own facts, instead of
-        testing every operator: the idea of Fast Downward's successor generator, kept simple.
-        """
-        uses: dict[int, int] = {}
-        for op in self.operators:
-            for fact in op.pre:
-                uses[fact] = uses.get(fact, 0) + 1
-        by_trigger: dict[int, list[Operator]] = {}
-        always: list[Operator] = []
-        for op in self.operators:
-            if op.pre:
-                by_trigger.setdefault(min(op.pre, key=uses.__getitem__), []).append(op)
-            else:
-                always.append(op)
-        return by_trigger, always
+    def successor_generator(self) -> SuccessorGenerator:
+        """The precondition trie that finds applicable operators, built on first use."""
+        return SuccessorGenerator(self.operators)
 
     def applicable(self, state: State) -> Iterator[Operator]:
-        """The operators applicable in ``state``, in a fixed (reproducible) order."""
-        by_trigger, always = self._operators_by_trigger
-        for op in always:
-            if state.isdisjoint(op.neg_pre):
-                yield op
-        for fact in sorted(state):
-            for op in by_trigger.get(fact, ()):
-                if op.pre <= state and state.isdisjoint(op.neg_pre):
-                    yield op
+        """The operators applicable in ``state``, in the order of ``operators``."""
+        return iter(self.successor_generator.applicable(state))
 
     def successors(self, state: State) -> Iterator[tuple[Operator, State]]:
         for op in self.applicable(state):
