@@ -8,7 +8,7 @@ import pytest
 
 from sgkit.domains import pddlgym
 from sgkit.grounding import ground, successors
-from sgkit.grounding.successors import SuccessorGenerator
+from sgkit.grounding.successors import SuccessorGenerator, in_search_order
 from sgkit.pddl import parse_domain, parse_problem
 
 from test_grounding import ADL, ADL_PROBLEM
@@ -82,9 +82,11 @@ def test_applicable_operators_equal_a_scan_of_all_operators(pddlgym_dir, monkeyp
     checked = {}
     for name, task in tasks(pddlgym_dir):
         generator = SuccessorGenerator(task.operators)
+        ordered = in_search_order(task.operators)
         states = visited_states(task, rng)
         for state in states:
-            assert generator.applicable(state) == brute_force(task, state), name
+            expected = [op for op in ordered if op.applicable(state)]
+            assert generator.applicable(state) == expected, name
         checked[name] = len(states)
     assert all(count >= 100 for count in checked.values())
 
@@ -97,11 +99,29 @@ def test_domains_cover_negative_preconditions_and_conditional_effects(pddlgym_di
     assert found["adl"][1] and found["lamps"][1]
 
 
-def test_task_applicable_uses_the_generator_in_operator_order(pddlgym_dir):
+def test_search_order_lists_operators_by_their_rarest_precondition(pddlgym_dir):
+    """Operators without preconditions first, then by the id of the rarest precondition
+    (the fact fewest operators need; the lowest id among equally rare ones), then by place
+    in the task."""
+    for name, task in tasks(pddlgym_dir):
+        uses = {}
+        for op in task.operators:
+            for fact in op.pre:
+                uses[fact] = uses.get(fact, 0) + 1
+        place = {id(op): i for i, op in enumerate(task.operators)}
+
+        def key(op):
+            rarest = min((uses[f] for f in op.pre), default=0)
+            return (min((f for f in op.pre if uses[f] == rarest), default=-1), place[id(op)])
+        ordered = in_search_order(task.operators)
+        assert sorted(map(id, ordered)) == sorted(map(id, task.operators))
+        keys = [key(op) for op in ordered]
+        assert keys == sorted(keys), name
+
+
+def test_task_applicable_is_the_generators_answer(pddlgym_dir):
     task = ground(*pddlgym.load(pddlgym_dir / "gripper.pddl",
                                 pddlgym.problem_files(pddlgym_dir / "gripper")[0]))
     applicable = list(task.applicable(task.init))
-    index = {id(op): i for i, op in enumerate(task.operators)}
-    positions = [index[id(op)] for op in applicable]
-    assert applicable and positions == sorted(positions)
-    assert task.successor_generator.applicable(task.init) == applicable
+    assert applicable and applicable == task.successor_generator.applicable(task.init)
+    assert set(applicable) == set(brute_force(task, task.init))

@@ -29,9 +29,8 @@ subtrees under facts that are never true are never built. And a node with only a
 operators left is a *bucket*: its operators are tested one by one (a C-level subset test
 each), which is faster than walking a chain of nodes holding one operator apiece.
 
-The operators come out in the task's order (their index in ``task.operators``), whatever
-the shape of the trie, so a search that breaks ties by generation order stays
-reproducible.
+The operators come out in one fixed order (:func:`in_search_order`), whatever the shape
+of the trie, so a search that breaks ties by generation order stays reproducible.
 """
 
 from __future__ import annotations
@@ -75,11 +74,25 @@ class TrieNode:
         self.true_facts: frozenset[int] = frozenset()
 
 
+def in_search_order(operators: Sequence[Operator]) -> list[Operator]:
+    """The order searches see operators in, kept from sgkit's first successor generator,
+    which filed each operator under its rarest precondition: operators without
+    preconditions first, then by the id of that precondition (the lowest id among equally
+    rare ones), then by place in the task.
+
+    Greedy search breaks ties first-in first-out, so this order steers which of equally
+    good states it tries first; keeping it keeps every plan and count sgkit reported.
+    """
+    uses = Counter(chain.from_iterable(op.pre for op in operators))
+    trigger = [min(op.pre, key=lambda f: (uses[f], f)) if op.pre else -1 for op in operators]
+    return [operators[i] for i in sorted(range(len(operators)), key=trigger.__getitem__)]
+
+
 class SuccessorGenerator:
     """The applicable operators of a state, found by walking a precondition trie."""
 
     def __init__(self, operators: Sequence[Operator]) -> None:
-        self.operators = list(operators)
+        self.operators = in_search_order(operators)
         # A test is a fact f (f must hold) or ~f (f must not hold), ranked rarest first,
         # ties by value, so that the trie is the same on every run.
         self.unsorted = [(*op.pre, *[~f for f in op.neg_pre]) if op.neg_pre else op.pre
@@ -125,7 +138,7 @@ class SuccessorGenerator:
         node.true_facts = frozenset(node.if_true)
 
     def applicable_indices(self, state: State) -> list[int]:
-        """The indices of the operators applicable in ``state``, in increasing order."""
+        """The positions in ``self.operators`` of those applicable in ``state``, in order."""
         found: list[int] = []
         todo = [self.root]
         while todo:
@@ -146,6 +159,6 @@ class SuccessorGenerator:
         return found
 
     def applicable(self, state: State) -> list[Operator]:
-        """The operators applicable in ``state``, in the order of the operator list."""
+        """The operators applicable in ``state``, in search order (:func:`in_search_order`)."""
         operators = self.operators
         return [operators[i] for i in self.applicable_indices(state)]

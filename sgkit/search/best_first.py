@@ -122,7 +122,7 @@ def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
         return stats.result("unsolvable")
     best_h = h_init
     frontier = AlternatingOpenList(boost)
-    frontier.push(h_init, (task.init, preferred_init), False)
+    frontier.push((h_init,), [(task.init, preferred_init)])
     while frontier:
         _, (state, preferred_ops) = frontier.pop()
         if reason := budget.exceeded(stats.expanded):
@@ -143,7 +143,8 @@ def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
             if child_h < best_h:
                 best_h = child_h
                 frontier.boost_preferred()
-            frontier.push(child_h, (child, child_preferred), op in preferred_ops)
+            entry = [(child, child_preferred)]
+            frontier.push((child_h,), entry, entry if op in preferred_ops else ())
         stats.frontier(len(frontier))
     return stats.result("unsolvable")
 
@@ -181,9 +182,10 @@ def lazy_greedy_best_first(task: Task, heuristic: Heuristic | None = None,
                 return stats.result(reason)
             stats.expanded += 1
             preferred_ops = set(preferred_ops)
-            for op in task.applicable(state):
-                frontier.push(value, (state, op), op in preferred_ops)
-                stats.generated += 1
+            successors = [(state, op) for op in task.applicable(state)]
+            frontier.push((value,), successors,
+                          [entry for entry in successors if entry[1] in preferred_ops])
+            stats.generated += len(successors)
             stats.frontier(len(frontier))
         # Take entries off the queue until one leads to a state not seen before.
         while True:

@@ -14,48 +14,76 @@ by one each time it is used; the queue with the smaller counter goes next. Whene
 makes *progress* (finds a state with a new best heuristic value), the preferred queue's
 counter is lowered by ``boost`` (1000 by default), so it is used for the next ~1000
 expansions: progress suggests the preferred operators are working, so follow them.
+
+LAMA (Richter & Westphal, JAIR 2010) orders states by *two* heuristics, h_FF and the
+landmark count, and gives each its own pair of queues: four queues, taken in the same
+round-robin by counters, so the search follows whichever estimate is making progress.
+Here an entry carries one key per heuristic, and the queues are "every" and "preferred"
+for each key; with one key this is exactly the two-queue list above.
 """
 
 from __future__ import annotations
 
-from heapq import heappop, heappush
+from heapq import heappop, heappush, heapreplace
 from itertools import count
-from typing import Any
+from typing import Any, Sequence
 
 
 class AlternatingOpenList:
-    """Two min-heaps on ``key``, ties broken first-in first-out, alternated as above."""
+    """One pair of min-heaps (every entry; preferred entries) per key, ties broken
+    first-in first-out, alternated as above.
 
-    def __init__(self, boost: int = 1000) -> None:
-        self.every: list[tuple] = []        # all entries
-        self.preferred: list[tuple] = []    # entries reached through a preferred operator
-        self.every_priority = self.preferred_priority = 0
+    The queues are numbered every_0 .. every_{k-1}, then preferred_0 .. preferred_{k-1};
+    the non-empty queue with the smallest counter goes next, the lower number on a tie.
+
+    Items come in *batches* that share their keys: lazy search queues all successors of a
+    state under the state's values at once, and only a few of them are ever taken off.
+    A heap entry ``(key, tie, position, batch)`` stands for the batch's items from
+    ``position`` on; taking one puts the rest back with ``position + 1``. Entries compare
+    exactly as if every item had been queued alone with its own tie, so the order is the
+    same, at one heap operation per batch pushed and per item taken instead of per item.
+    """
+
+    def __init__(self, boost: int = 1000, keys: int = 1) -> None:
+        self.keys = keys
+        self.queues: list[list[tuple]] = [[] for _ in range(2 * keys)]
+        self.priorities = [0] * (2 * keys)
         self.boost = boost
         self.tie = count()
+        self.size = 0
 
-    def push(self, key: float, item: Any, preferred: bool) -> None:
-        """Queue ``item``; a preferred one goes into both heaps (the other copy is skipped
-        later as a duplicate by the search)."""
-        entry = (key, next(self.tie), item)
-        heappush(self.every, entry)
-        if preferred:
-            heappush(self.preferred, entry)
+    def push(self, keys: Sequence[float], items: Sequence[Any],
+             preferred: Sequence[Any] = ()) -> None:
+        """Queue ``items`` under one key per heuristic, and ``preferred`` (those of them
+        reached through a preferred operator, in the same order) in the preferred heaps
+        too. The search skips the second copy of a preferred item as a duplicate."""
+        tie = next(self.tie)
+        for batch, queues in ((items, self.queues[:self.keys]),
+                              (preferred, self.queues[self.keys:])):
+            if batch:
+                for queue, key in zip(queues, keys):
+                    heappush(queue, (key, tie, 0, batch))
+                self.size += len(batch) * self.keys
 
     def pop(self) -> tuple[float, Any]:
         """The ``(key, item)`` with the smallest key in the queue whose turn it is."""
-        use_preferred = self.preferred and (
-            not self.every or self.preferred_priority < self.every_priority)
-        if use_preferred:
-            self.preferred_priority += 1
-            key, _, item = heappop(self.preferred)
+        _, turn = min((priority, i) for i, priority in enumerate(self.priorities)
+                      if self.queues[i])
+        self.priorities[turn] += 1
+        queue = self.queues[turn]
+        key, tie, position, batch = queue[0]
+        if position + 1 < len(batch):
+            heapreplace(queue, (key, tie, position + 1, batch))
         else:
-            self.every_priority += 1
-            key, _, item = heappop(self.every)
-        return key, item
+            heappop(queue)
+        self.size -= 1
+        return key, batch[position]
 
     def boost_preferred(self) -> None:
-        """Progress was made: give the preferred queue the next ``boost`` turns."""
-        self.preferred_priority -= self.boost
+        """Progress was made: give the preferred queues the next ``boost`` turns."""
+        for i in range(self.keys, 2 * self.keys):
+            self.priorities[i] -= self.boost
 
     def __len__(self) -> int:
-        return len(self.every) + len(self.preferred)
+        """The number of items queued, each copy counted."""
+        return self.size
