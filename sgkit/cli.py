@@ -25,7 +25,7 @@ from .errors import PDDLError
 # the user chose wins.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
+SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "lama", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
                   "hc", "regression"]
 HEURISTIC_CHOICES = ["ff", "add", "max", "goalcount", "cea", "lmcount", "blind"]
 GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guidance.GUIDANCE

@@ -222,10 +222,11 @@ def cheapest_cost(task: Task) -> float:
 # --- every strategy solves problems ----------------------------------------------------
 
 SMALL = ["blocks-5", "gripper-1", "hanoi-0", "courier"]
-SOLVES = ([(s, None, name) for s in ("bfs", "ucs", "regression") for name in SMALL]
+SOLVES = ([(s, None, name) for s in ("bfs", "ucs", "regression", "lama") for name in SMALL]
           + [(s, "ff", name) for s in sorted(TAKES_HEURISTIC - {"hc"})
              for name in SMALL + ["ferry-1"]]
-          + [("regression", None, "ferry-1"), ("hc", "ff", "blocks-7-3-5")])
+          + [(s, None, "ferry-1") for s in ("regression", "lama")]
+          + [("hc", "ff", "blocks-7-3-5")])
 
 
 def test_the_matrix_covers_every_strategy():
@@ -423,7 +424,7 @@ def test_time_limit_stops_a_hopeless_search(case, strategy):
 
 COMPLETE = [("bfs", None), ("ucs", None), ("astar", "max"), ("astar", "ff"),
             ("wastar", "ff"), ("gbfs", "ff"), ("lazy-gbfs", "ff"), ("idastar", "max"),
-            ("regression", None)]
+            ("regression", None), ("lama", None)]
 
 
 def test_the_vault_goal_is_relaxed_reachable(case):

@@ -44,6 +44,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from typing import Iterable
 
 import numpy as np
 
@@ -155,8 +156,19 @@ class LandmarkCount(Heuristic):
         needed = self._needed_unless_dead_end(state)
         if needed is None:
             return math.inf, []
-        return float(len(needed)), [op for op in self.task.applicable(state)
-                                    if not needed.isdisjoint(op.apply(state) - state)]
+        return float(len(needed)), self.achieving(state, needed, self.task.applicable(state))
+
+    @staticmethod
+    def achieving(state: State, needed: set[int], operators: Iterable[Operator]
+                  ) -> list[Operator]:
+        """The ``operators`` (applicable in ``state``) that make a landmark of ``needed``
+        true: h_LM's preferred operators. The landmarks of ``needed`` are false in
+        ``state``, so an operator makes one true exactly when it adds it (adds win over
+        deletes), unconditionally or by an effect whose condition holds."""
+        return [op for op in operators
+                if not needed.isdisjoint(op.add)
+                or any(not needed.isdisjoint(effect.add) and effect.pre <= state
+                       and state.isdisjoint(effect.neg_pre) for effect in op.conditional)]
 
     def _needed_unless_dead_end(self, state: State) -> set[int] | None:
         if not relaxed_reachable(self.relaxed, state)[self.relaxed.goal].all():

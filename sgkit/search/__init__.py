@@ -12,6 +12,7 @@ name            strategy                                    complete?  optimal?
 ``wastar``      weighted A*, w = 5                          yes        within factor w
 ``gbfs``        eager greedy best-first                     yes        no
 ``lazy-gbfs``   lazy greedy best-first, preferred operators yes        no
+``lama``        lazy greedy, h_FF + h_LM (``lama``)         yes        no
 ``ehc``         enforced hill-climbing, FF (``hill_climb``) no         no
 ``hc``          steepest-ascent hill-climbing               no         no
 ``idastar``     iterative-deepening A* (``idastar``)        yes        with admissible h
@@ -35,6 +36,7 @@ from ..heuristics.base import Heuristic
 from .best_first import astar, greedy_best_first, lazy_greedy_best_first, weighted_astar
 from .hill_climbing import enforced_hill_climbing, hill_climbing
 from .idastar import iterative_deepening_astar
+from .lama import lama
 from .regression import RegressionResult, regress, regression_plan
 from .result import Budget, PlanResult
 from .uninformed import breadth_first_search, uniform_cost_search
@@ -46,13 +48,15 @@ SEARCHES: dict[str, Callable[..., PlanResult]] = {
     "wastar": weighted_astar,
     "gbfs": greedy_best_first,
     "lazy-gbfs": lazy_greedy_best_first,
+    "lama": lama,
     "ehc": enforced_hill_climbing,
     "hc": hill_climbing,
     "idastar": iterative_deepening_astar,
     "regression": regression_plan,
 }
 #: The strategies that take a (forward) heuristic. The others take none: ``bfs`` and ``ucs``
-#: are uninformed, ``regression`` builds its own estimate from the initial state.
+#: are uninformed, ``regression`` builds its own estimate from the initial state, ``lama``
+#: always uses its pair, h_FF and the landmark count.
 TAKES_HEURISTIC = frozenset({"astar", "wastar", "gbfs", "lazy-gbfs", "ehc", "hc", "idastar"})
 
 
@@ -79,6 +83,6 @@ def search(task: Task, strategy: str, heuristic: Heuristic | None = None,
 __all__ = [
     "Budget", "PlanResult", "RegressionResult", "SEARCHES", "TAKES_HEURISTIC", "astar",
     "breadth_first_search", "enforced_hill_climbing", "greedy_best_first", "hill_climbing",
-    "iterative_deepening_astar", "lazy_greedy_best_first", "regress", "regression_plan",
+    "iterative_deepening_astar", "lama", "lazy_greedy_best_first", "regress", "regression_plan",
     "search", "uniform_cost_search", "weighted_astar",
 ]

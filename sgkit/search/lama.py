@@ -1,0 +1,109 @@
+"""LAMA's first search: lazy greedy best-first search over two heuristics (thesis 2.3).
+
+LAMA (Richter & Westphal, "The LAMA planner: guiding cost-based anytime planning with
+landmarks", JAIR 2010) won the 2008 planning competition with a greedy search that asks
+two heuristics at once: h_FF, which estimates how far the goal is by a relaxed plan, and
+the landmark count h_LM (:mod:`~sgkit.heuristics.landmarks`), which counts the facts every
+plan must still pass through. They fail in different places: h_FF is misled by deletes it
+ignores, h_LM is coarse (many states share a count) but sees progress towards subgoals
+that h_FF's relaxed plan takes for granted. So neither orders the search alone:
+
+* every successor entry is queued with *both* of its parent's values (lazy evaluation, as
+  in :func:`~sgkit.search.best_first.lazy_greedy_best_first`), in four queues: one per
+  heuristic, and one per heuristic for entries reached by a *preferred* operator, one that
+  h_FF's relaxed plan starts with (LAMA 2008 also preferred the operators that make a
+  counted landmark true: ``landmark_preferred=True``);
+* the queues are taken in turn (:class:`~sgkit.search.open_list.AlternatingOpenList`), so
+  whichever heuristic is making progress leads;
+* whenever either heuristic reaches a value better than any before, the preferred queues
+  are *boosted* by 1000 turns: progress suggests the preferred operators are working.
+
+**Action costs.** LAMA's first iteration, Fast Downward's ``lama-first``, ignores them:
+both heuristics count every operator as 1 (``cost_type=one``), because a greedy search
+that wants a plan *quickly* is served by distance estimates (a cheap detour of many steps
+looks close to a cost-based h_FF). Later iterations of LAMA then search for cheaper plans,
+which sgkit does not do. So here h_FF runs on a unit-cost copy of a task with costs; plans
+are returned with the task's own operators, and so with their real costs.
+
+**Preferred operators of h_FF only, by default**, as in Fast Downward's ``lama-first``
+(``landmark_sum(..., pref=false)``). Measured on Blocks with 20 blocks (seed 0), the
+landmark count's preferred operators raise expansions from 112 to 434: sgkit's count
+infers reached landmarks from the state alone (:mod:`~sgkit.heuristics.landmarks`), and
+its preferred operators keep grabbing blocks whose landmark is already behind them
+(``tests/test_lama.py`` checks the comparison).
+
+**Dead ends** are those of h_FF (a goal fact relaxed-unreachable), which is the same test
+the landmark count makes, so the landmark count is asked only about live states.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from math import inf
+
+from ..grounding.task import Operator, Task
+from ..heuristics.landmarks import LandmarkCount
+from ..heuristics.relaxation import HFF
+from .common import SearchStats, extract_plan
+from .open_list import AlternatingOpenList
+from .result import Budget, PlanResult
+
+
+def unit_cost(task: Task) -> tuple[Task, dict[int, Operator]]:
+    """``task`` with every operator costing 1 (compiled goal tests stay free), and the map
+    from the copy's operators (by ``id``) back to the task's own."""
+    if not task.uses_costs:
+        return task, {id(op): op for op in task.operators}
+    copies = [dataclasses.replace(op, cost=0.0 if op.is_goal_test else 1.0)
+              for op in task.operators]
+    unit = dataclasses.replace(task, operators=copies, uses_costs=False)
+    return unit, {id(copy): op for copy, op in zip(copies, task.operators)}
+
+
+def lama(task: Task, budget: Budget | None = None, boost: int = 1000,
+         landmark_preferred: bool = False) -> PlanResult:
+    """Lazy greedy best-first search alternating h_FF and h_LM, with h_FF's preferred
+    operators (and h_LM's too if ``landmark_preferred``) and boosting (see the module
+    docstring). Complete on finite state spaces."""
+    budget = budget or Budget()
+    stats = SearchStats()
+    parents = {task.init: None}
+    if task.is_goal(task.init):
+        return stats.result("solved", [])
+    unit, original = unit_cost(task)
+    ff, landmarks = HFF(unit), LandmarkCount(task)
+    frontier = AlternatingOpenList(boost, keys=2)
+    best = [inf, inf]
+    state = task.init
+    while True:
+        # `state` is new and not a goal: evaluate it, then queue its successors.
+        h_ff, ff_preferred = ff.evaluate(state)
+        stats.evaluated += 1
+        if h_ff < inf:
+            needed = landmarks.needed(state)
+            values = (h_ff, float(len(needed)))
+            if any(value < best_value for value, best_value in zip(values, best)):
+                best = [min(pair) for pair in zip(values, best)]
+                frontier.boost_preferred()
+            if reason := budget.exceeded(stats.expanded):
+                return stats.result(reason)
+            stats.expanded += 1
+            applicable = list(task.applicable(state))
+            preferred = {original[id(op)] for op in ff_preferred}
+            if landmark_preferred:
+                preferred.update(landmarks.achieving(state, needed, applicable))
+            frontier.push(values, [(state, op) for op in applicable],
+                          [(state, op) for op in applicable if op in preferred])
+            stats.generated += len(applicable)
+            stats.frontier(len(frontier))
+        # Take entries off the queue until one leads to a state not seen before.
+        while True:
+            if not frontier:
+                return stats.result("unsolvable")
+            _, (parent, op) = frontier.pop()
+            state = op.apply(parent)
+            if state not in parents:
+                break
+        parents[state] = (parent, op)
+        if task.is_goal(state):
+            return stats.result("solved", extract_plan(parents, state))

@@ -1,0 +1,134 @@
+"""LAMA's first search: the four-queue open list, unit costs for the heuristics, and plans
+with the task's own operators (sgkit.search.lama, sgkit.search.open_list)."""
+
+from __future__ import annotations
+
+import random
+from heapq import heappop, heappush
+from itertools import count
+
+import pytest
+
+from sgkit.domains.blocks import blocks_domain, generate
+from sgkit.grounding import ground
+from sgkit.heuristics.landmarks import LandmarkCount
+from sgkit.search import Budget, lama, search
+from sgkit.search.lama import unit_cost
+from sgkit.search.open_list import AlternatingOpenList
+from sgkit.validate import validate_plan
+
+from test_search import case  # noqa: F401  (the fixture)
+from test_successors import tasks
+
+
+class OneByOne:
+    """The open list as the module docstring describes it: every item queued alone."""
+
+    def __init__(self, boost: int, keys: int) -> None:
+        self.queues = [[] for _ in range(2 * keys)]
+        self.priorities = [0] * (2 * keys)
+        self.keys, self.boost, self.tie = keys, boost, count()
+
+    def push(self, keys, items, preferred):
+        for item in items:
+            tie = next(self.tie)
+            for i, key in enumerate(keys):
+                heappush(self.queues[i], (key, tie, item))
+            if item in preferred:
+                for i, key in enumerate(keys):
+                    heappush(self.queues[self.keys + i], (key, tie, item))
+
+    def pop(self):
+        turn = min((p, i) for i, p in enumerate(self.priorities) if self.queues[i])[1]
+        self.priorities[turn] += 1
+        key, _, item = heappop(self.queues[turn])
+        return key, item
+
+    def boost_preferred(self):
+        for i in range(self.keys, 2 * self.keys):
+            self.priorities[i] -= self.boost
+
+
+@pytest.mark.parametrize("keys", [1, 2])
+def test_batches_come_off_in_the_order_of_items_queued_one_by_one(keys):
+    rng = random.Random(keys)
+    batched, single = AlternatingOpenList(boost=3, keys=keys), OneByOne(boost=3, keys=keys)
+    items = count()
+    popped = 0
+    for _ in range(400):
+        action = rng.random()
+        if action < 0.4:
+            values = [float(rng.randrange(5)) for _ in range(keys)]
+            batch = [next(items) for _ in range(rng.randrange(1, 6))]
+            preferred = [item for item in batch if rng.random() < 0.3]
+            batched.push(values, batch, preferred)
+            single.push(values, batch, set(preferred))
+        elif action < 0.45:
+            batched.boost_preferred()
+            single.boost_preferred()
+        elif len(batched):
+            assert batched.pop() == single.pop()
+            popped += 1
+    assert popped > 100
+    assert len(batched) == sum(map(len, single.queues))
+
+
+def test_unit_cost_copies_operators_and_maps_them_back(case):
+    task = case("courier").task
+    assert task.uses_costs and any(op.cost != 1 for op in task.operators)
+    unit, original = unit_cost(task)
+    assert not unit.uses_costs and unit.facts is task.facts and unit.init == task.init
+    for copy, op in zip(unit.operators, task.operators):
+        assert original[id(copy)] is op and copy.name == op.name and copy.pre == op.pre
+        assert copy.cost == (0.0 if op.is_goal_test else 1.0)
+    plain = case("gripper-1").task
+    assert unit_cost(plain)[0] is plain
+
+
+def test_lama_plans_use_the_tasks_operators_and_real_costs(case):
+    c = case("courier")
+    result = lama(c.task)
+    operators = {id(op) for op in c.task.operators}
+    assert result.solved and all(id(op) in operators for op in result.plan)
+    report = validate_plan(c.domain, c.problem, result.actions)
+    assert report.valid and report.cost == pytest.approx(result.cost)
+    assert result.cost > result.length           # the courier's legs cost more than 1
+
+
+def test_lama_is_reproducible_and_honours_the_node_limit(case):
+    task = case("blocks-30-8-2").task
+    first, second = search(task, "lama"), search(task, "lama")
+    assert first.solved and first.actions == second.actions
+    assert first.expanded == second.expanded and first.evaluated == second.evaluated
+    limited = search(task, "lama", budget=Budget(node_limit=3))
+    assert (limited.solved, limited.reason, limited.expanded) == (False, "node-limit", 3)
+
+
+def test_landmark_preferred_operators_are_those_that_reach_a_counted_landmark(pddlgym_dir):
+    """``achieving`` reads the add lists; the definition applies the operator."""
+    rng = random.Random(3)
+    checked = 0
+    for name, task in tasks(pddlgym_dir):
+        landmarks = LandmarkCount(task)
+        state = task.init
+        for _ in range(30):
+            applicable = list(task.applicable(state))
+            if not applicable:
+                break
+            needed = landmarks.needed(state)
+            expected = [op for op in applicable
+                        if not needed.isdisjoint(op.apply(state) - state)]
+            assert landmarks.achieving(state, needed, applicable) == expected, name
+            checked += bool(expected)
+            state = rng.choice(applicable).apply(state)
+    assert checked > 50
+
+
+def test_landmark_preferred_operators_cost_expansions_on_blocks():
+    """Why ``lama`` prefers h_FF's operators only, as Fast Downward's lama-first does: on
+    20 blocks the landmark count's preferred operators multiply the expansions (112 against
+    434 when measured)."""
+    task = ground(blocks_domain(), generate(20, 20, 0))
+    ff_only, both = lama(task), lama(task, landmark_preferred=True)
+    assert ff_only.solved and both.solved
+    assert 2 * ff_only.expanded < both.expanded
