@@ -67,11 +67,22 @@ GOAL_BLOCKS = 20
 EXTERNAL = (("gripper", "gripper", ("gripper", "gripper_test")),
             ("logistics", "manylogistics", ("manylogistics",)),
             ("logistics-large", "manylogistics", ("manylogistics_test",)))
+# Issue 12's search-heavy groups, run on request (--groups): with logistics-large, PDDLGym's
+# test problems 40-49 of manygripper and manyferry (10^5 ground operators, long plans) ...
+SEARCH_HEAVY = (("gripper-large", "manygripper", ("manygripper_test",)),
+                ("ferry-large", "manyferry", ("manyferry_test",)))
+# ... and the train problems of Taskography's Rearrangement(10) and Courier(10, 10), tiny and
+# medium buildings (Agia et al., CoRL 2021), read from --taskography DIR.
+TASKOGRAPHY = ("taskographyv2tiny10", "taskographyv2medium10",
+               "taskographyv3tiny10bagslots10", "taskographyv3medium10bagslots10")
+DEFAULT_GROUPS = ("blocks", *(group for group, _, _ in EXTERNAL))
+GROUPS = (*DEFAULT_GROUPS, *(group for group, _, _ in SEARCH_HEAVY), "taskography")
 FD_CONFIGS = {   # name: (driver options, before the files; search options, after them)
     "fd-ff": ([], ["--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])"]),
     "fd-lama-first": (["--alias", "lama-first"], []),
 }
 PLANNERS = ("sgkit", "sgkit-gbfs", "pyperplan", "fd-ff", "fd-lama-first")
+OPTIONAL_PLANNERS = ("sgkit-lama",)       # run only when named in --planners
 EAGER = {"sgkit-gbfs", "pyperplan"}        # the eager-GBFS runs, which get --eager-timeout
 EXIT_SETUP = 2
 
@@ -149,6 +160,30 @@ def pddlgym_benchmarks(out: Path, group: str, stem: str, folders: tuple[str, ...
         raise SetupError(f"PDDLGym files missing ({source}): run `make venv` "
                          "(it fetches the test data)")
     files = [file for folder in folders for file in pddlgym.problem_files(PDDLGYM / folder)]
+    return plain_benchmarks(out, group, source, files, limit)
+
+
+def taskography_benchmarks(out: Path, root: Path, limit: int | None = None
+                           ) -> list[Benchmark]:
+    """The Taskography train problems, from either layout of ``root``: sgkit's data
+    folder (``<domain>/domain.pddl``, ``<domain>/train/*.pddl``) or the published PDDLGym
+    one (``<domain>.pddl``, ``<domain>/problem*.pddl``)."""
+    benchmarks = []
+    for name in TASKOGRAPHY:
+        if (root / name / "domain.pddl").is_file():
+            source, folder = root / name / "domain.pddl", root / name / "train"
+        elif (root / f"{name}.pddl").is_file():
+            source, folder = root / f"{name}.pddl", root / name
+        else:
+            raise SetupError(f"Taskography domain {name} not found in {root} (give its "
+                             "folder with --taskography)")
+        benchmarks += plain_benchmarks(out, name, source, pddlgym.problem_files(folder), limit)
+    return benchmarks
+
+
+def plain_benchmarks(out: Path, group: str, source: Path, files: list[Path],
+                     limit: int | None) -> list[Benchmark]:
+    """The first ``limit`` (default all) PDDLGym-style ``files`` of domain ``source``."""
     benchmarks = []
     for problem_file in files[:limit]:
         domain, problem = pddlgym.load(source, problem_file)
@@ -257,6 +292,11 @@ def run_sgkit_gbfs(bench: Benchmark, timeout: float) -> tuple[Run, str | None]:
     return run_sgkit(bench, timeout, search="gbfs", name="sgkit-gbfs")
 
 
+def run_sgkit_lama(bench: Benchmark, timeout: float) -> tuple[Run, str | None]:
+    """``sgkit plan --search lama``: LAMA's first search, h_FF and the landmark count."""
+    return run_sgkit(bench, timeout, search="lama", name="sgkit-lama")
+
+
 def pyperplan_command(domain: Path, problem: Path) -> list[str]:
     return [str(BIN / "pyperplan"), "-H", "hff", "-s", "gbf", str(domain), str(problem)]
 
@@ -344,6 +384,7 @@ def run_fast_downward(bench: Benchmark, timeout: float, config: str) -> tuple[Ru
 RUNNERS: dict[str, Callable[[Benchmark, float], tuple[Run, str | None]]] = {
     "sgkit": run_sgkit,
     "sgkit-gbfs": run_sgkit_gbfs,
+    "sgkit-lama": run_sgkit_lama,
     "pyperplan": run_pyperplan,
     "fd-ff": lambda bench, timeout: run_fast_downward(bench, timeout, "fd-ff"),
     "fd-lama-first": lambda bench, timeout: run_fast_downward(bench, timeout, "fd-lama-first"),
@@ -436,7 +477,7 @@ def ratio(slow: float, fast: float, slow_limit: float, fast_limit: float) -> str
 
 
 RATIOS = (("pyperplan", "sgkit"), ("fd-ff", "sgkit"), ("fd-lama-first", "sgkit"),
-          ("pyperplan", "sgkit-gbfs"))
+          ("pyperplan", "sgkit-gbfs"), ("fd-lama-first", "sgkit-lama"))
 
 
 def ratio_row(group: str, times: dict[str, float], limits: dict[str, float]) -> dict[str, str]:
@@ -461,6 +502,28 @@ def target(group: str, times: dict[str, float], pyperplan_limit: float) -> str:
     if group != "blocks-20":
         goals["10x pyperplan"] = min(times["pyperplan"], pyperplan_limit) >= 10 * sgkit
     return ", ".join(f"{name}: {'met' if met else 'missed'}" for name, met in goals.items())
+
+
+def lama_first_row(group: str, planner: str, runs: list[Run]) -> dict[str, str] | None:
+    """Issue 12's target for one sgkit planner on a group, against FD's lama-first: at least
+    as many problems solved, and no slower on the problems both solve (per problem)."""
+    mine = {r.problem: r for r in runs if r.group == group and r.planner == planner}
+    theirs = {r.problem: r for r in runs if r.group == group and r.planner == "fd-lama-first"}
+    if not mine or not theirs:
+        return None
+    solved = {p for p, r in mine.items() if r.status == "solved"}
+    fd_solved = {p for p, r in theirs.items() if r.status == "solved"}
+    both = sorted(solved & fd_solved)
+    slower = [p for p in both if mine[p].time > theirs[p].time]
+    ratios = [theirs[p].time / mine[p].time for p in both]
+    met = len(solved) >= len(fd_solved) and not slower
+    return {"group": group, "planner": planner, "solved": f"{len(solved)}/{len(mine)}",
+            "lama-first solved": f"{len(fd_solved)}/{len(theirs)}",
+            "both solved": str(len(both)),
+            "lama-first / sgkit (median, both solved)":
+                f"{statistics.median(ratios):.2f}x" if ratios else "–",
+            "slower than lama-first on": str(len(slower)),
+            "target": "met" if met else "missed"}
 
 
 def markdown_table(rows: list[dict[str, str]]) -> str:
@@ -504,6 +567,7 @@ def planner_commands(planners: list[str]) -> list[str]:
     domain, problem = Path("DOMAIN"), Path("PROBLEM")
     fake = Benchmark("", "", domain, problem)
     shown = {"sgkit": sgkit_command(fake, None), "sgkit-gbfs": sgkit_command(fake, "gbfs"),
+             "sgkit-lama": sgkit_command(fake, "lama"),
              "pyperplan": pyperplan_command(domain, problem)}
     shown |= {c: fast_downward_command(c, domain, problem) for c in FD_CONFIGS}
     return [f"- {p}: `{shlex.join(shown[p])}`".replace(str(ROOT) + "/", "")
@@ -523,6 +587,9 @@ def report(runs: list[Run], planners: list[str], limits: dict[str, float], comma
                 rows.append(summary_row(group, planner, mine, limits[planner]))
                 times[planner] = median_time(mine)
         ratios.append(ratio_row(group, times, limits))
+    versus = [row for group in groups for planner in planners if planner.startswith("sgkit")
+              and planner != "sgkit-gbfs"
+              if (row := lama_first_row(group, planner, runs)) is not None]
     problems = {g: len({r.problem for r in runs if r.group == g}) for g in groups}
     page = "\n".join([
         "# Planner speed: sgkit vs pyperplan vs Fast Downward",
@@ -564,6 +631,13 @@ def report(runs: list[Run], planners: list[str], limits: dict[str, float], comma
         "",
         markdown_table(ratios),
         "",
+        *(["## Against Fast Downward lama-first, problem by problem",
+           "",
+           "Issue 12's target: at least as many problems solved as lama-first within the "
+           "time limit, and no slower on any problem both solve.",
+           "",
+           markdown_table(versus),
+           ""] if versus else []),
     ])
     return page, rows
 
@@ -579,7 +653,16 @@ def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
                              "time out on large Blocks (default: --timeout)")
     parser.add_argument("--seeds", type=int, default=3, help="Blocks problems per size")
     parser.add_argument("--planners", default=",".join(PLANNERS),
-                        help=f"comma-separated subset of {','.join(PLANNERS)}")
+                        help=f"comma-separated subset of "
+                             f"{','.join(PLANNERS + OPTIONAL_PLANNERS)}")
+    parser.add_argument("--groups", default=",".join(DEFAULT_GROUPS),
+                        help=f"comma-separated problem groups among {','.join(GROUPS)} "
+                             f"(default {','.join(DEFAULT_GROUPS)})")
+    parser.add_argument("--taskography", type=lambda text: Path(text).resolve(),
+                        default=ROOT / "data" / "taskography",
+                        help="folder of the Taskography domains (default data/taskography)")
+    parser.add_argument("--limit", type=int, default=None,
+                        help="at most this many problems per PDDLGym or Taskography group")
     # Absolute: every planner runs in a fresh folder of its own, not in this one.
     parser.add_argument("--out", type=lambda text: Path(text).resolve(),
                         default=ROOT / "benchmarks" / "out",
@@ -589,10 +672,27 @@ def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
                              "--quick, planner_speed.md in the work folder)")
     args = parser.parse_args(argv)
     args.planners = [p.strip() for p in args.planners.split(",") if p.strip()]
-    unknown = set(args.planners) - set(PLANNERS)
+    unknown = set(args.planners) - set(PLANNERS + OPTIONAL_PLANNERS)
     if unknown:
         parser.error(f"unknown planner(s) {', '.join(sorted(unknown))}")
+    args.groups = [g.strip() for g in args.groups.split(",") if g.strip()]
+    unknown = set(args.groups) - set(GROUPS)
+    if unknown:
+        parser.error(f"unknown group(s) {', '.join(sorted(unknown))}")
     return args
+
+
+def chosen_benchmarks(args: argparse.Namespace) -> list[Benchmark]:
+    """The problems of the groups asked for, in the order of :data:`GROUPS`."""
+    benchmarks = []
+    if "blocks" in args.groups:
+        benchmarks += blocks_benchmarks(args.out, BLOCK_SIZES, args.seeds)
+    for group in EXTERNAL + SEARCH_HEAVY:
+        if group[0] in args.groups:
+            benchmarks += pddlgym_benchmarks(args.out, *group, limit=args.limit)
+    if "taskography" in args.groups:
+        benchmarks += taskography_benchmarks(args.out, args.taskography, args.limit)
+    return benchmarks
 
 
 def check_setup(planners: list[str]) -> None:
@@ -613,9 +713,7 @@ def main(argv: list[str] | None = None) -> int:
             benchmarks = (blocks_benchmarks(args.out, (20,), 1)
                           + pddlgym_benchmarks(args.out, *EXTERNAL[0], limit=1))
         else:
-            benchmarks = blocks_benchmarks(args.out, BLOCK_SIZES, args.seeds)
-            for group in EXTERNAL:
-                benchmarks += pddlgym_benchmarks(args.out, *group)
+            benchmarks = chosen_benchmarks(args)
     except SetupError as error:
         print(f"planner_speed: {error}", file=sys.stderr)
         return EXIT_SETUP
