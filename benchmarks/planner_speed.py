@@ -76,6 +76,9 @@ SEARCH_HEAVY = (("gripper-large", "manygripper", ("manygripper_test",)),
 TASKOGRAPHY = ("taskographyv2tiny10", "taskographyv2medium10",
                "taskographyv3tiny10bagslots10", "taskographyv3medium10bagslots10")
 DEFAULT_GROUPS = ("blocks", *(group for group, _, _ in EXTERNAL))
+# The groups with issue 12's per-problem target against lama-first (lama_first_row).
+SEARCH_HEAVY_GROUPS = ("logistics-large", *(group for group, _, _ in SEARCH_HEAVY),
+                       *TASKOGRAPHY)
 GROUPS = (*DEFAULT_GROUPS, *(group for group, _, _ in SEARCH_HEAVY), "taskography")
 FD_CONFIGS = {   # name: (driver options, before the files; search options, after them)
     "fd-ff": ([], ["--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])"]),
@@ -587,8 +590,8 @@ def report(runs: list[Run], planners: list[str], limits: dict[str, float], comma
                 rows.append(summary_row(group, planner, mine, limits[planner]))
                 times[planner] = median_time(mine)
         ratios.append(ratio_row(group, times, limits))
-    versus = [row for group in groups for planner in planners if planner.startswith("sgkit")
-              and planner != "sgkit-gbfs"
+    versus = [row for group in groups if group in SEARCH_HEAVY_GROUPS
+              for planner in planners if planner in ("sgkit", "sgkit-lama")
               if (row := lama_first_row(group, planner, runs)) is not None]
     problems = {g: len({r.problem for r in runs if r.group == g}) for g in groups}
     page = "\n".join([
