@@ -75,11 +75,13 @@ SEARCH_HEAVY = (("gripper-large", "manygripper", ("manygripper_test",)),
 # medium buildings (Agia et al., CoRL 2021), read from --taskography DIR.
 TASKOGRAPHY = ("taskographyv2tiny10", "taskographyv2medium10",
                "taskographyv3tiny10bagslots10", "taskographyv3medium10bagslots10")
-DEFAULT_GROUPS = ("blocks", *(group for group, _, _ in EXTERNAL))
+BLOCKS_GROUPS = tuple(f"blocks-{n}" for n in BLOCK_SIZES)
+DEFAULT_GROUPS = (*BLOCKS_GROUPS, *(group for group, _, _ in EXTERNAL))
 # The groups with issue 12's per-problem target against lama-first (lama_first_row).
 SEARCH_HEAVY_GROUPS = ("logistics-large", *(group for group, _, _ in SEARCH_HEAVY),
                        *TASKOGRAPHY)
-GROUPS = (*DEFAULT_GROUPS, *(group for group, _, _ in SEARCH_HEAVY), "taskography")
+GROUPS = (*DEFAULT_GROUPS, *(group for group, _, _ in SEARCH_HEAVY), *TASKOGRAPHY)
+FAMILIES = {"blocks": BLOCKS_GROUPS, "taskography": TASKOGRAPHY}   # shorthands in --groups
 FD_CONFIGS = {   # name: (driver options, before the files; search options, after them)
     "fd-ff": ([], ["--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])"]),
     "fd-lama-first": (["--alias", "lama-first"], []),
@@ -166,13 +168,13 @@ def pddlgym_benchmarks(out: Path, group: str, stem: str, folders: tuple[str, ...
     return plain_benchmarks(out, group, source, files, limit)
 
 
-def taskography_benchmarks(out: Path, root: Path, limit: int | None = None
-                           ) -> list[Benchmark]:
+def taskography_benchmarks(out: Path, root: Path, domains: tuple[str, ...] = TASKOGRAPHY,
+                           limit: int | None = None) -> list[Benchmark]:
     """The Taskography train problems, from either layout of ``root``: sgkit's data
     folder (``<domain>/domain.pddl``, ``<domain>/train/*.pddl``) or the published PDDLGym
     one (``<domain>.pddl``, ``<domain>/problem*.pddl``)."""
     benchmarks = []
-    for name in TASKOGRAPHY:
+    for name in domains:
         if (root / name / "domain.pddl").is_file():
             source, folder = root / name / "domain.pddl", root / name / "train"
         elif (root / f"{name}.pddl").is_file():
@@ -659,8 +661,9 @@ def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
                         help=f"comma-separated subset of "
                              f"{','.join(PLANNERS + OPTIONAL_PLANNERS)}")
     parser.add_argument("--groups", default=",".join(DEFAULT_GROUPS),
-                        help=f"comma-separated problem groups among {','.join(GROUPS)} "
-                             f"(default {','.join(DEFAULT_GROUPS)})")
+                        help=f"comma-separated problem groups among {','.join(GROUPS)}, "
+                             "or 'blocks' and 'taskography' for all of theirs (default: "
+                             "the Blocks sizes, gripper, logistics, logistics-large)")
     parser.add_argument("--taskography", type=lambda text: Path(text).resolve(),
                         default=ROOT / "data" / "taskography",
                         help="folder of the Taskography domains (default data/taskography)")
@@ -678,7 +681,8 @@ def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
     unknown = set(args.planners) - set(PLANNERS + OPTIONAL_PLANNERS)
     if unknown:
         parser.error(f"unknown planner(s) {', '.join(sorted(unknown))}")
-    args.groups = [g.strip() for g in args.groups.split(",") if g.strip()]
+    args.groups = [name for g in args.groups.split(",") if g.strip()
+                   for name in FAMILIES.get(g.strip(), (g.strip(),))]
     unknown = set(args.groups) - set(GROUPS)
     if unknown:
         parser.error(f"unknown group(s) {', '.join(sorted(unknown))}")
@@ -687,14 +691,14 @@ def parse_arguments(argv: list[str] | None) -> argparse.Namespace:
 
 def chosen_benchmarks(args: argparse.Namespace) -> list[Benchmark]:
     """The problems of the groups asked for, in the order of :data:`GROUPS`."""
-    benchmarks = []
-    if "blocks" in args.groups:
-        benchmarks += blocks_benchmarks(args.out, BLOCK_SIZES, args.seeds)
+    sizes = tuple(n for n in BLOCK_SIZES if f"blocks-{n}" in args.groups)
+    benchmarks = blocks_benchmarks(args.out, sizes, args.seeds) if sizes else []
     for group in EXTERNAL + SEARCH_HEAVY:
         if group[0] in args.groups:
             benchmarks += pddlgym_benchmarks(args.out, *group, limit=args.limit)
-    if "taskography" in args.groups:
-        benchmarks += taskography_benchmarks(args.out, args.taskography, args.limit)
+    domains = tuple(name for name in TASKOGRAPHY if name in args.groups)
+    if domains:
+        benchmarks += taskography_benchmarks(args.out, args.taskography, domains, args.limit)
     return benchmarks
 
 
