@@ -19,9 +19,10 @@ and one problem file), on states of random walks from the initial state:
   goal.
 
 Then it runs sgkit's ``lazy-gbfs`` (lazy greedy best-first with h_FF and preferred
-operators) and ``lama`` on each problem with a node limit (``--node-limit``): expansions do
-not depend on how loaded the machine is, so this says which search needs less work where
-the timeouts were, whatever the speed of one expansion.
+operators) and ``lama`` on each problem with a node limit (``--node-limit``), and Fast
+Downward's two configurations of ``planner_speed.py`` (lazy greedy h_FF, lama-first):
+expansions do not depend on how loaded the machine is, so this says which search needs
+less work where the timeouts were, whatever the speed of one expansion.
 
 Run ``python benchmarks/ipc_search_check.py``; it prints the two tables (``--markdown
 FILE`` also writes them there).
@@ -41,6 +42,7 @@ from pyperplan.heuristics.relaxation import hAddHeuristic, hFFHeuristic, hMaxHeu
 from pyperplan.planner import _ground, _parse
 from pyperplan.search.searchspace import make_root_node
 
+import planner_speed                      # benchmarks/planner_speed.py, beside this one
 from sgkit.domains import pddlgym
 from sgkit.grounding import ground
 from sgkit.heuristics.relaxation import HAdd, HFF, HMax, relaxed_effect
@@ -130,6 +132,24 @@ def check(domain: Path, problem: Path, count: int, seed: int) -> dict[str, str]:
             "bad helpful actions": str(helpful_bad), "relaxed plans failing": str(plan_bad)}
 
 
+def fast_downward(domain: Path, problem: Path, config: str, timeout: float
+                  ) -> dict[str, str]:
+    """One Fast Downward configuration of planner_speed.py, and what its log reports."""
+    with tempfile.TemporaryDirectory(prefix="downward-") as folder:
+        done = planner_speed.run_process(
+            planner_speed.fast_downward_command(config, domain.resolve(), problem.resolve()),
+            Path(folder), timeout)
+    log = done.stdout + done.stderr
+    solved = done.code == 0
+    return {"domain": domain.parent.name, "search": config,
+            "result": "solved" if solved else "timeout" if done.code is None else "failed",
+            "expanded": str(planner_speed.number(r"Expanded (\d+) state", log) or "–"),
+            "plan length": str(planner_speed.number(r"Plan length: (\d+)", log)) if solved
+            else "–",
+            "plan cost": str(planner_speed.number(r"Plan cost: (\d+)", log)) if solved
+            else "–"}
+
+
 def searches(domain: Path, problem: Path, node_limit: int) -> list[dict[str, str]]:
     """lazy-gbfs with h_FF and lama on one problem, within ``node_limit`` expansions."""
     task = ground(*pddlgym.load(domain, problem))
@@ -158,6 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--node-limit", type=int, default=10000)
     parser.add_argument("--markdown", type=Path, default=None)
+    parser.add_argument("--fd-timeout", type=float, default=100.0,
+                        help="seconds for each Fast Downward run (no node limit there)")
     args = parser.parse_args(argv)
     logging.disable(logging.INFO)                 # pyperplan logs every grounding step
     checks, runs = [], []
@@ -166,9 +188,12 @@ def main(argv: list[str] | None = None) -> int:
         problem = next(p for p in sorted(folder.glob("*.pddl")) if p.name != "domain.pddl")
         checks.append(check(folder / "domain.pddl", problem, args.states, args.seed))
         runs += searches(folder / "domain.pddl", problem, args.node_limit)
+        runs += [fast_downward(folder / "domain.pddl", problem, config, args.fd_timeout)
+                 for config in planner_speed.FD_CONFIGS]
     command = " ".join(["python", "benchmarks/ipc_search_check.py", *(argv or sys.argv[1:])])
     page = (f"Written by `{command}`.\n\n{markdown(checks)}\n\n"
-            f"Searches within {args.node_limit} expansions:\n\n{markdown(runs)}\n")
+            f"Searches: sgkit within {args.node_limit} expansions, Fast Downward within "
+            f"{args.fd_timeout:g} s:\n\n{markdown(runs)}\n")
     print(page)
     if args.markdown:
         args.markdown.write_text(page)
