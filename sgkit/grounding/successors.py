@@ -3,9 +3,9 @@
 Search asks "which operators are applicable here?" once per expanded state. Testing every
 operator costs time proportional to the whole task (tens of thousands of ground operators
 in a Taskography building), while only a handful apply. Fast Downward answers the question
-with a *successor generator* (Helmert, "The Fast Downward planning system", JAIR 2006,
-section 5.3.1): a decision tree whose inner nodes test the state's value of one variable
-and whose leaves hold the operators whose preconditions the path to them has checked.
+with a *successor generator* (Helmert, "The Fast Downward planning system", JAIR 2006): a
+decision tree whose inner nodes test the state's value of one variable and whose leaves
+hold the operators whose preconditions the path to them has checked.
 
 sgkit's facts are propositions, not multi-valued variables, so the tree here is the same
 idea in its propositional form, a *trie* over precondition lists (thesis 2.1.1's ground
