@@ -95,7 +95,7 @@ class Task:
         return SuccessorGenerator(self.operators)
 
     def applicable(self, state: State) -> Iterator[Operator]:
-        """The operators applicable in ``state``, in the order of ``operators``."""
+        """The operators applicable in ``state``, in a fixed order (``in_search_order``)."""
         return iter(self.successor_generator.applicable(state))
 
     def successors(self, state: State) -> Iterator[tuple[Operator, State]]:
