@@ -17,6 +17,8 @@ import time
 from typing import Callable, Sequence
 
 from .errors import PDDLError
+from .options import (Parser, os_error_line, output_file, output_folder, positive_float,
+                      positive_int)
 
 # Start-up is part of every plan's time. sgkit searches in one thread and its numpy code
 # (sgkit.heuristics.relaxation) never calls BLAS, yet numpy's OpenBLAS starts a worker
@@ -33,15 +35,10 @@ GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guida
 MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
                 "agenda"]
 EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
-
-
-class _ArgumentParser(argparse.ArgumentParser):
-    """argparse, but usage errors exit with the bad-input code."""
-
-    def error(self, message: str) -> None:
-        self.print_usage(sys.stderr)
-        print(f"sgkit: error: {message}", file=sys.stderr)
-        raise SystemExit(EXIT_BAD_INPUT)
+EXIT_BROKEN_PIPE = 128 + 13          # what a Unix tool killed by SIGPIPE reports
+#: The options of guided planning and their values when ``--guidance`` is given: without
+#: ``--guidance`` they would be silently ignored, so giving one is a usage error.
+GUIDED_DEFAULTS = {"model": None, "mode": "incremental", "gamma": 0.9, "k": 50, "seed": 0}
 
 
 def _print_json(data: dict) -> None:
@@ -53,6 +50,7 @@ def _print_json(data: dict) -> None:
 def plan_command(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     extra: dict = {}
+    _guided_options(args)
     if args.guidance is None:
         from .planner import solve_files
 
@@ -93,6 +91,23 @@ def plan_command(args: argparse.Namespace) -> int:
     return EXIT_OK if result.solved else EXIT_NO
 
 
+def _guided_options(args: argparse.Namespace) -> None:
+    """Refuse guided-planning options that the chosen guidance would ignore, then fill in
+    the defaults of the rest (one usage line naming the option, as argparse's)."""
+    given = [name for name, value in vars(args).items()
+             if name in GUIDED_DEFAULTS and value is not None]
+    unused = {None: given, "random": ["model"], "knn": ["model"],
+              "ag": ["mode", "k", "seed"], "policy": ["mode", "k", "seed"]}
+    for name in given:
+        if name in unused.get(args.guidance, []):
+            needs = "needs --guidance" if args.guidance is None else \
+                f"is not used by --guidance {args.guidance}"
+            args.usage_error(f"argument --{name}: {needs}")
+    for name, default in GUIDED_DEFAULTS.items():
+        if getattr(args, name) is None:
+            setattr(args, name, default)
+
+
 # --- sgkit validate ------------------------------------------------------------------------
 
 def validate_command(args: argparse.Namespace) -> int:
@@ -121,6 +136,9 @@ def validate_command(args: argparse.Namespace) -> int:
     if not args.json:
         for name in report.harms:
             print(f"harm: the plan violates '{name}'")
+        for name in report.preexisting:
+            print(f"preexisting: '{name}' is already violated in the initial state "
+                  "(not judged as harm)")
     return EXIT_OK if report.valid and not report.harmful else EXIT_NO
 
 
@@ -194,11 +212,9 @@ def sgplan_generate_command(args: argparse.Namespace) -> int:
 # --- sgkit house generate, prune, train, bench: thin wrappers over the packages ----------
 
 def house_generate_command(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from .domains.house.generate import house_generate_command as generate
 
-    return generate(Path(args.out), args.seed, args.limit)
+    return generate(args.out, args.seed, args.limit)
 
 
 def prune_command(args: argparse.Namespace) -> int:
@@ -206,7 +222,7 @@ def prune_command(args: argparse.Namespace) -> int:
 
     from .scenegraph.prune import prune_command as prune
 
-    return prune(Path(args.domain), Path(args.problem), Path(args.out))
+    return prune(Path(args.domain), Path(args.problem), args.out)
 
 
 def train_command(args: argparse.Namespace) -> int:
@@ -222,37 +238,34 @@ def bench_command(args: argparse.Namespace) -> int:
     return command(args.arguments)
 
 
-def _positive(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
-    return value
-
-
 # --- entry point ---------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _ArgumentParser(prog="sgkit", description="Task planning over PDDL and 3D scene graphs.")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_ArgumentParser)
+    parser = Parser(prog="sgkit", description="Task planning over PDDL and 3D scene graphs.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     plan = commands.add_parser("plan", help="find a plan for a PDDL problem")
     plan.add_argument("domain")
     plan.add_argument("problem")
     plan.add_argument("--search", default="lazy-gbfs", choices=SEARCH_CHOICES)
     plan.add_argument("--heuristic", default="ff", choices=HEURISTIC_CHOICES)
-    plan.add_argument("--timeout", type=float, default=None, help="seconds (parse+ground+search)")
-    plan.add_argument("--node-limit", type=int, default=None, help="maximum expansions")
+    plan.add_argument("--timeout", type=positive_float, default=None,
+                      help="seconds (parse+ground+search)")
+    plan.add_argument("--node-limit", type=positive_int, default=None, help="maximum expansions")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
     guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
     guided.add_argument("--model", default=None,
                         help="checkpoint for gnn/gat (object) or ag/policy (action) guidance")
-    guided.add_argument("--mode", choices=MODE_CHOICES, default="incremental")
-    guided.add_argument("--gamma", type=float, default=0.9,
-                        help="threshold decay (incremental, ag) or threshold (one-shot)")
-    guided.add_argument("--k", type=_positive, default=50, help="objects kept by top-k")
-    guided.add_argument("--seed", type=int, default=0, help="seed of random guidance")
-    plan.set_defaults(run=plan_command)
+    guided.add_argument("--mode", choices=MODE_CHOICES, default=None,
+                        help="default: incremental")
+    guided.add_argument("--gamma", type=float, default=None,
+                        help="threshold decay (incremental, ag) or threshold (one-shot); "
+                             "default 0.9")
+    guided.add_argument("--k", type=positive_int, default=None,
+                        help="objects kept by top-k (default 50)")
+    guided.add_argument("--seed", type=int, default=None, help="seed of random guidance")
+    plan.set_defaults(run=plan_command, usage_error=plan.error)
 
     validate = commands.add_parser("validate", help="check a plan against a problem")
     validate.add_argument("domain")
@@ -273,42 +286,47 @@ def build_parser() -> argparse.ArgumentParser:
 
     sgplan = commands.add_parser("sgplan", help="the SGPlan benchmark of AI2-THOR rooms")
     sgplan_commands = sgplan.add_subparsers(dest="sgplan_command", required=True,
-                                            parser_class=_ArgumentParser)
+                                            parser_class=Parser)
     generate = sgplan_commands.add_parser(
         "generate", help="write the SGPlan tasks as PDDL (domain, problems, tasks.csv)")
-    generate.add_argument("--out", default=None,
+    generate.add_argument("--out", type=output_folder, default=None,
                           help="output folder (default: data/sgplan/tasks/seed-N)")
     generate.add_argument("--seed", type=int, default=0)
-    generate.add_argument("--limit", type=_positive, default=None,
+    generate.add_argument("--limit", type=positive_int, default=None,
                           help="at most this many tasks of each split and task type")
-    generate.add_argument("--jobs", type=_positive, default=1, help="worker processes")
+    generate.add_argument("--jobs", type=positive_int, default=1, help="worker processes")
     generate.add_argument("--check", action="store_true",
                           help="also plan every task and validate the plan")
     generate.set_defaults(run=sgplan_generate_command)
 
     house = commands.add_parser("house", help="building-scale houses of several real rooms")
     house_commands = house.add_subparsers(dest="house_command", required=True,
-                                          parser_class=_ArgumentParser)
+                                          parser_class=Parser)
     house_generate = house_commands.add_parser("generate", help="write the house task set")
-    house_generate.add_argument("--out", required=True, help="output folder")
+    house_generate.add_argument("--out", type=output_folder, required=True,
+                                help="output folder")
     house_generate.add_argument("--seed", type=int, default=0)
-    house_generate.add_argument("--limit", type=_positive, default=None)
+    house_generate.add_argument("--limit", type=positive_int, default=None)
     house_generate.set_defaults(run=house_generate_command)
 
     prune = commands.add_parser("prune", help="SCRUB-style rule-based pruning of a problem")
     prune.add_argument("domain")
     prune.add_argument("problem")
-    prune.add_argument("--out", required=True, help="file for the pruned problem")
+    prune.add_argument("--out", type=output_file, required=True,
+                       help="file for the pruned problem")
     prune.set_defaults(run=prune_command)
 
     train = commands.add_parser("train", help="train an object-importance model (PLOI, GAT)",
                                 add_help=False)
     train.set_defaults(run=train_command, passthrough=True)     # `sgkit train --help`
 
-    bench = commands.add_parser("bench", help="run and report the SGPlan benchmark",
-                                add_help=False)
-    bench.add_argument("bench_command", choices=["run", "report"])
-    bench.set_defaults(run=bench_command, passthrough=True)   # `sgkit bench run --help`
+    bench = commands.add_parser("bench", help="run and report the SGPlan benchmark")
+    bench_commands = bench.add_subparsers(dest="bench_command", required=True,
+                                          parser_class=Parser)
+    for name, text in (("run", "run planners on SGPlan tasks into a resumable store"),
+                       ("report", "tables and figures from a results store")):
+        bench_commands.add_parser(name, help=text, add_help=False).set_defaults(
+            run=bench_command, passthrough=True)       # `sgkit bench run --help`
     return parser
 
 
@@ -321,18 +339,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"unrecognized arguments: {' '.join(rest)}")
     run: Callable[[argparse.Namespace], int] = args.run
     try:
-        return run(args)
+        code = run(args)
+        sys.stdout.flush()           # a closed pipe shows here, not at interpreter exit
+        return code
     except PDDLError as error:
         print(f"sgkit: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("sgkit: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:          # `sgkit check ... | head`: the reader has gone
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except RecursionError:
         print("sgkit: input nested too deeply to process", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except (ValueError, OSError) as error:      # an unknown name, a bad checkpoint, a bad path
+    except ValueError as error:      # an unknown name, a bad checkpoint
         print(f"sgkit: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as error:         # a path that cannot be read or written
+        print(f"sgkit: {os_error_line(error)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as error:  # a bug in sgkit: still one line, and a distinct code
         print(f"sgkit: internal error: {type(error).__name__}: {error}", file=sys.stderr)

@@ -16,6 +16,7 @@ import sys
 from functools import partial
 from pathlib import Path
 
+from ..options import Parser, output_file, output_folder, positive_float, positive_int
 from .planners import PLANNERS, planners
 from .store import Store, StoreError
 from .tasks import load_tasks, select, stratified_sample
@@ -23,28 +24,14 @@ from .tasks import load_tasks, select, stratified_sample
 EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(EXIT_BAD_INPUT)
-
-
 def _names(text: str) -> list[str]:
     return [name.strip() for name in text.split(",") if name.strip()]
 
 
-def _positive(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
-    return value
-
-
 def run_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="sgkit bench run",
+    parser = Parser(prog="sgkit bench run",
                      description="Run planners on SGPlan tasks into a resumable store.")
-    parser.add_argument("--out", required=True, type=Path,
+    parser.add_argument("--out", required=True, type=output_file,
                         help="the results store (JSON lines; reruns resume it)")
     parser.add_argument("--tasks", type=Path, default=None,
                         help="task folder with tasks.csv (default: SGPlan seed 0, "
@@ -54,15 +41,15 @@ def run_parser() -> argparse.ArgumentParser:
     parser.add_argument("--split", type=_names, default=None, help="comma-separated splits")
     parser.add_argument("--task-type", type=_names, default=None,
                         help="comma-separated task types (LoiL, PaP, ...)")
-    parser.add_argument("--limit", type=_positive, default=None,
+    parser.add_argument("--limit", type=positive_int, default=None,
                         help="at most this many tasks of each split and task type")
-    parser.add_argument("--sample", type=_positive, default=None,
+    parser.add_argument("--sample", type=positive_int, default=None,
                         help="N tasks of each task type, spread evenly over the splits")
     parser.add_argument("--seed", type=int, default=0, help="seed of --sample")
-    parser.add_argument("--jobs", type=_positive, default=1, help="runs at a time")
-    parser.add_argument("--timeout", type=float, default=10.0,
+    parser.add_argument("--jobs", type=positive_int, default=1, help="runs at a time")
+    parser.add_argument("--timeout", type=positive_float, default=10.0,
                         help="wall-clock seconds per run (default 10, as in the thesis)")
-    parser.add_argument("--memory", type=_positive, default=2048,
+    parser.add_argument("--memory", type=positive_int, default=2048,
                         help="address-space limit per run in MB (default 2048)")
     parser.add_argument("--dask", action="store_true",
                         help="dispatch through a Dask LocalCluster of --jobs workers")
@@ -118,10 +105,10 @@ def bench_run_command(argv: list[str]) -> int:
 
 
 def report_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="sgkit bench report",
+    parser = Parser(prog="sgkit bench report",
                      description="Tables (Markdown) and figures (PNG) from a results store.")
     parser.add_argument("--store", required=True, type=Path, help="the results store")
-    parser.add_argument("--out", type=Path, default=None,
+    parser.add_argument("--out", type=output_folder, default=None,
                         help="folder for STORE-NAME.md and figures/ (default: the store's)")
     parser.add_argument("--ablate", default=None,
                         help="planner of the Table 6 ablation (default: fd-dijkstra)")

@@ -109,14 +109,20 @@ def pruning_scorer() -> Scorer:
     return scores
 
 
-def model_scorer(path: str) -> Scorer:
+def model_scorer(path: str, expected: str | None = None) -> Scorer:
     """A trained checkpoint's scores (a GNN or a GAT: the checkpoint knows which).
 
-    The training code is imported only here, so the other scorers work without torch.
+    With ``expected`` ("gnn" or "gat"), a checkpoint of the other network is refused rather
+    than silently run in its place. The training code is imported only here, so the other
+    scorers work without torch.
     """
     from .training import TrainedModel
 
-    return TrainedModel.load(path).scores
+    model = TrainedModel.load(path)
+    if expected is not None and model.config.model != expected:
+        raise ValueError(f"{path}: a '{model.config.model}' checkpoint, not '{expected}' "
+                         f"(use --guidance {model.config.model})")
+    return model.scores
 
 
 GUIDANCE = ("random", "knn", "gnn", "gat")
@@ -131,5 +137,5 @@ def make_scorer(guidance: str, model_path: str | None = None, seed: int = 0) -> 
     if guidance in ("gnn", "gat"):
         if model_path is None:
             raise ValueError(f"guidance '{guidance}' needs a trained model (--model CKPT)")
-        return model_scorer(model_path)
+        return model_scorer(model_path, guidance)
     raise ValueError(f"unknown guidance '{guidance}': choose one of {', '.join(GUIDANCE)}")

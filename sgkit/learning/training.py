@@ -36,6 +36,7 @@ from torch import nn
 from torch.nn.functional import logsigmoid
 from tqdm import tqdm
 
+from ..options import Parser, output_file, positive_int
 from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
 from .graphs import (ObjectGraph, Vocabulary, disjoint_union, goal_variables,
@@ -386,16 +387,16 @@ def problem_paths(spec: str, domain_file: str | Path) -> list[Path]:
 
 
 def _train_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="sgkit train", description="Train an object scorer (PLOI's GNN or the GAT).")
     parser.add_argument("--domain", required=True, help="domain PDDL file")
     parser.add_argument("--problems", required=True, help="folder of problem files, or a glob")
     parser.add_argument("--labels", default="plan", choices=LABELS)
     parser.add_argument("--model", default="gnn", choices=sorted(MODELS))
     parser.add_argument("--spatial", action="store_true", help="pile/height attributes (Blocks)")
-    parser.add_argument("--epochs", type=int, default=TrainConfig.epochs)
+    parser.add_argument("--epochs", type=positive_int, default=TrainConfig.epochs)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", required=True, help="checkpoint file to write")
+    parser.add_argument("--out", required=True, type=output_file, help="checkpoint file to write")
     return parser
 
 

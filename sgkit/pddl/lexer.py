@@ -14,6 +14,9 @@ import re
 from ..errors import PDDLError
 
 _TOKEN = re.compile(r"\(|\)|;[^\n]*|[^\s();,]+")
+#: Deeper nesting than this is refused where it happens: the parser and the code after it
+#: recurse once per level, and real PDDL files nest a few dozen levels at most.
+MAX_DEPTH = 200
 
 
 class _Lines:
@@ -75,7 +78,9 @@ def read_sexpr(text: str, file: str | None = None) -> SList:
         return PDDLError(message, file, *lines.position(offset))
 
     if "\x00" in text:
-        raise PDDLError("binary data (NUL byte) is not PDDL", file, 1, 1)
+        raise error("binary data (NUL byte) is not PDDL", text.index("\x00"))
+    if text.startswith("\ufeff"):      # a UTF-8 byte-order mark: what some editors write
+        text = " " + text[1:]           # (kept as one character so columns still count)
     stack: list[SList] = []
     result: SList | None = None
     for match in _TOKEN.finditer(text):
@@ -87,6 +92,8 @@ def read_sexpr(text: str, file: str | None = None) -> SList:
             elif result is not None:
                 raise error("unexpected text after the end of the definition", start)
             stack.append(node)
+            if len(stack) > MAX_DEPTH:
+                raise error(f"nested more than {MAX_DEPTH} levels deep", start)
         elif token == ")":
             if not stack:
                 raise error("unbalanced ')': no '(' is open here", start)

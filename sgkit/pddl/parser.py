@@ -60,9 +60,19 @@ def read_text(path: str | Path) -> str:
     try:
         return Path(path).read_text(encoding="utf-8")
     except UnicodeDecodeError as error:
-        raise PDDLError(f"not a text file (byte {error.start} is not UTF-8)", str(path)) from None
+        line, column = _byte_position(error.object, error.start)
+        raise PDDLError(f"not a text file (byte {error.start} is not UTF-8)", str(path),
+                        line, column) from None
     except OSError as error:
         raise PDDLError(f"cannot read file: {error.strerror}", str(path)) from None
+
+
+def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
+    """The line and column (counted in characters) of byte ``offset``."""
+    before = data[:offset]
+    line_start = before.rfind(b"\n") + 1
+    column = len(before[line_start:].decode("utf-8", errors="replace")) + 1
+    return before.count(b"\n") + 1, column
 
 
 def load_domain(path: str | Path, strict: bool = False) -> Domain:
@@ -111,6 +121,14 @@ class Parser:
         if not isinstance(node, Symbol):
             raise self.error(f"expected {what} but found a list", node)
         return node
+
+    def plain_name(self, node: Symbol | SList, what: str) -> Symbol:
+        """A symbol that names something (a domain, a problem, an action): not a ``?x``,
+        which PDDL reserves for variables."""
+        name = self.symbol(node, what)
+        if is_variable(name):
+            raise self.error(f"expected {what} but found the variable '{name}'", name)
+        return name
 
     def slist(self, node: Symbol | SList, what: str) -> SList:
         if not isinstance(node, SList):
@@ -316,7 +334,7 @@ class Parser:
         sections = [self.slist(section, "a section such as (:init ...)") for section in node[2:]]
         for section in sections:
             self.head(section, "a section keyword")
-        return str(self.symbol(header[1], f"the {kind} name")), sections
+        return str(self.plain_name(header[1], f"the {kind} name")), sections
 
     def requirements_section(self, section: SList) -> tuple[str, ...]:
         names = []
@@ -406,7 +424,7 @@ class Parser:
     def action(self, section: SList) -> Action:
         if len(section) < 2:
             raise self.error("expected an action name after ':action'", section)
-        name = self.symbol(section[1], "an action name")
+        name = self.plain_name(section[1], "an action name")
         fields: dict[str, Symbol | SList] = {}
         rest = section[2:]
         if len(rest) % 2:
