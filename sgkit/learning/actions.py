@@ -59,7 +59,7 @@ from .graphs import ObjectGraph, Vocabulary, disjoint_union, goal_variables, obj
 from .models import PLOIGNN, mlp
 from .planners import GuidedResult, threshold_sets
 from .training import (TrainConfig, damaged_checkpoint, fit, hold_out, one_torch_thread,
-                       read_checkpoint, reproducible, weighted_bce)
+                       read_checkpoint, reproducible, weighted_bce, write_checkpoint)
 
 GROUNDING, POLICY = "grounding", "policy"
 KINDS = (GROUNDING, POLICY)
@@ -236,11 +236,11 @@ class ActionModel:
         return torch.sigmoid(self.logits(self.graph(domain, problem), operators)).tolist()
 
     def save(self, path: str | Path) -> None:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        torch.save({"format": ACTION_FORMAT, "kind": self.kind, "config": asdict(self.config),
-                    "vocabulary": self.vocabulary.to_dict(), "schemas": list(self.schemas),
-                    "arity": self.network.arity, "state_dict": self.network.state_dict(),
-                    "history": self.history}, path)
+        write_checkpoint({"format": ACTION_FORMAT, "kind": self.kind,
+                          "config": asdict(self.config), "vocabulary": self.vocabulary.to_dict(),
+                          "schemas": list(self.schemas), "arity": self.network.arity,
+                          "state_dict": self.network.state_dict(), "history": self.history},
+                         path)
 
     @classmethod
     def load(cls, path: str | Path, domain: Domain | None = None) -> "ActionModel":

@@ -14,18 +14,23 @@ those of the epoch with the lowest validation loss.
 
 A checkpoint (:meth:`TrainedModel.save`) is a ``torch.save`` of plain data: the config, the
 :class:`~sgkit.learning.graphs.Vocabulary`, the weights and the loss history, so it loads with
-``weights_only=True`` and knows which domain's names it was trained on.
+``weights_only=True`` and knows which domain's names it was trained on. It also stores a
+SHA-256 digest of its weights (:func:`write_checkpoint`): torch reads a file whose tensor
+bytes were damaged without complaint, and a scorer with a few wrong weights still plans,
+just badly, so a damaged checkpoint would otherwise go unnoticed.
 """
 
 from __future__ import annotations
 
 import argparse
 import glob
+import hashlib
 import math
 import random
 import re
 import sys
 import time
+import warnings
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -223,10 +228,10 @@ class TrainedModel:
         return {r for r, s in self.relation_scores(domain, problem).items() if s >= cut}
 
     def save(self, path: str | Path) -> None:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        torch.save({"format": CHECKPOINT_FORMAT, "config": asdict(self.config),
-                    "vocabulary": self.vocabulary.to_dict(),
-                    "state_dict": self.network.state_dict(), "history": self.history}, path)
+        write_checkpoint({"format": CHECKPOINT_FORMAT, "config": asdict(self.config),
+                          "vocabulary": self.vocabulary.to_dict(),
+                          "state_dict": self.network.state_dict(), "history": self.history},
+                         path)
 
     @classmethod
     def load(cls, path: str | Path, domain: Domain | None = None) -> "TrainedModel":
@@ -243,21 +248,55 @@ class TrainedModel:
         return model
 
 
+def weights_digest(state_dict: dict[str, torch.Tensor]) -> str:
+    """SHA-256 over every tensor's name, dtype, shape and bytes, in order."""
+    digest = hashlib.sha256()
+    for name, tensor in state_dict.items():
+        digest.update(f"{name}:{tensor.dtype}:{tuple(tensor.shape)}:".encode())
+        digest.update(tensor.detach().cpu().contiguous().numpy().tobytes())
+    return digest.hexdigest()
+
+
+def write_checkpoint(data: dict, path: str | Path) -> None:
+    """``torch.save`` ``data`` (plain data with a ``"state_dict"``) and the digest of its
+    weights, creating the folder. Every sgkit checkpoint is written here, so every one can
+    be checked by :func:`read_checkpoint`; the same data gives the same bytes."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    plain = {key: value for key, value in data.items() if key != "digest"}
+    torch.save({**plain, "digest": weights_digest(plain["state_dict"])}, path)
+
+
 def read_checkpoint(path: str | Path, marker: str, kind: str) -> dict:
     """What a checkpoint file holds, or a one-line ValueError naming the file: missing, not
-    a torch file, or not an sgkit ``kind`` (its ``"format"`` entry is not ``marker``)."""
+    a torch file, not an sgkit ``kind`` (its ``"format"`` entry is not ``marker``), or
+    weights that do not match the digest :func:`write_checkpoint` stored."""
+    data = unpickle_checkpoint(path)
+    found = data.get("format") if isinstance(data, dict) else None
+    if found != marker:
+        raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
+                         + (f"; it is a '{found}' checkpoint)" if found else ")"))
+    if "digest" not in data:
+        raise ValueError(f"{path}: sgkit {kind} without a weights digest (written before "
+                         "sgkit stored one: python scripts/resave_checkpoints.py FILE adds it)")
+    with damaged_checkpoint(path):
+        if weights_digest(data["state_dict"]) != data["digest"]:
+            raise ValueError("its weights do not match their digest")
+    return data
+
+
+def unpickle_checkpoint(path: str | Path) -> object:
+    """``torch.load`` with ``weights_only``: plain data only, never code (a pickle that
+    would run code is refused). torch's warnings about foreign pickles are dropped: the
+    one-line refusal says all there is to say."""
     try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return torch.load(path, map_location="cpu", weights_only=True)
     except FileNotFoundError:
         raise ValueError(f"{path}: no such checkpoint file") from None
     except Exception as error:     # any unpickling failure means: not a checkpoint
         raise ValueError(f"{path}: not an sgkit checkpoint "
                          f"(torch.load failed with {type(error).__name__})") from None
-    found = data.get("format") if isinstance(data, dict) else None
-    if found != marker:
-        raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
-                         + (f"; it is a '{found}' checkpoint)" if found else ")"))
-    return data
 
 
 @contextmanager
