@@ -173,8 +173,8 @@ def test_validate_names_the_first_failing_step(capsys, towers):
     code, out, _ = run(capsys, "validate", domain, problem,
                        write_plan(folder, "(stack a b)"), "--json")
     report = json.loads(out)
-    assert code == 1 and not report["valid"] and report["failed_step"] == 0
-    assert report["failure"] == "step 0 (stack a b): precondition (holding a) is false"
+    assert code == 1 and not report["valid"] and report["failed_step"] == 1
+    assert report["failure"] == "step 1 (stack a b): precondition (holding a) is false"
     assert report["partial_completion"] == 0.5      # (clear a) holds, (on a b) does not
 
 
@@ -186,6 +186,24 @@ def test_validate_reports_harm_as_exit_1(capsys, towers):
     report = json.loads(out)
     assert code == 1 and report["valid"] and report["harmful"]
     assert report["harms"] == ["b-stays-clear"]
+
+
+def test_validate_text_numbers_steps_from_1_as_the_plan_lines(capsys, towers):
+    folder, domain, problem = towers
+    code, out, _ = run(capsys, "validate", domain, problem,
+                       write_plan(folder, "(pick-up a)", "(stack b a)"))
+    assert code == 1 and out.startswith("plan invalid: step 2 (stack b a): ")
+
+
+def test_validate_text_lists_what_the_initial_state_already_violates(capsys, towers):
+    """The text output says what --json's "preexisting" says."""
+    folder, domain, problem = towers
+    plan = write_plan(folder, "(pick-up a)", "(stack a b)")
+    command = ["validate", domain, problem, plan, "--always", "a-on-b=(on a b)"]
+    code, out, _ = run(capsys, *command)
+    assert code == 0 and "preexisting: 'a-on-b' is already violated in the initial state" in out
+    _, out, _ = run(capsys, *command, "--json")
+    assert json.loads(out)["preexisting"] == ["a-on-b"]
 
 
 def test_validate_rejects_a_malformed_plan_file_with_its_line(capsys, towers):

@@ -136,49 +136,49 @@ def test_removed_step_fails_at_the_first_step_that_needed_it(workshop):
     # Without the pick the hammer stays at the depot, so painting it in the yard fails.
     report = check(workshop, PLAN[1:])
     assert not report.valid
-    assert report.failed_step == 3 and report.steps_applied == 3
-    assert report.failure == "step 3 (paint r1 h1 yard): precondition (at h1 yard) is false"
+    assert report.failed_step == 4 and report.steps_applied == 3
+    assert report.failure == "step 4 (paint r1 h1 yard): precondition (at h1 yard) is false"
     assert report.cost == 5                                    # the two moves, 4 + 1
 
 
 def test_swapped_steps_fail_on_the_existential_precondition(workshop):
     plan = PLAN[:3] + [PLAN[4], PLAN[3]] + PLAN[5:]           # paint before anything is lit
     report = check(workshop, plan)
-    assert report.failed_step == 3
-    assert report.failure == ("step 3 (paint r1 h1 yard): precondition "
+    assert report.failed_step == 4
+    assert report.failure == ("step 4 (paint r1 h1 yard): precondition "
                               "(exists (?q - place) (lit ?q)) is false")
 
 
 def test_wrong_argument_fails_the_disjunction(workshop):
     plan = [PLAN[0], "(move r1 depot yard)"] + PLAN[2:]
     report = check(workshop, plan)
-    assert report.failed_step == 1
-    assert report.failure == ("step 1 (move r1 depot yard): precondition "
+    assert report.failed_step == 2
+    assert report.failure == ("step 2 (move r1 depot yard): precondition "
                               "(or (road depot yard) (road yard depot)) is false")
 
 
 def test_equality_precondition(workshop):
     report = check(workshop, ["(move r1 depot depot)"])
-    assert report.failure == "step 0 (move r1 depot depot): precondition (not (= depot depot)) is false"
+    assert report.failure == "step 1 (move r1 depot depot): precondition (not (= depot depot)) is false"
 
 
 def test_negative_precondition(workshop):
     report = check(workshop, ["(move r1 depot shed)", "(pick r1 s1 shed)"])
-    assert report.failure == "step 1 (pick r1 s1 shed): precondition (not (broken s1)) is false"
+    assert report.failure == "step 2 (pick r1 s1 shed): precondition (not (broken s1)) is false"
 
 
 def test_imply_precondition_and_constant(workshop):
     # The saw is broken, so it may only be painted at the depot (a domain constant).
     plan = ["(move r1 depot shed)", "(light-visited r1)", "(paint r1 s1 shed)"]
     report = check(workshop, plan)
-    assert report.failure == ("step 2 (paint r1 s1 shed): precondition "
+    assert report.failure == ("step 3 (paint r1 s1 shed): precondition "
                               "(imply (broken s1) (= shed depot)) is false")
 
 
 def test_universal_precondition(workshop):
     plan = ["(move r1 depot shed)", "(light-visited r1)", "(light-visited r1)"]
     report = check(workshop, plan)
-    assert report.failure == ("step 2 (light-visited r1): precondition "
+    assert report.failure == ("step 3 (light-visited r1): precondition "
                               "(forall (?p - place) (imply (visited ?p) (not (lit ?p)))) is false")
 
 
@@ -186,10 +186,10 @@ def test_either_type_and_type_hierarchy(workshop):
     # A drill is a tool (pick accepts it) but not a hammer or a saw (paint rejects it).
     assert check(workshop, ["(pick r1 d1 depot)"]).steps_applied == 1
     report = check(workshop, ["(paint r1 d1 depot)"])
-    assert report.failure == ("step 0 (paint r1 d1 depot): 'd1' is not of type "
+    assert report.failure == ("step 1 (paint r1 d1 depot): 'd1' is not of type "
                               "(either hammer saw), as parameter ?t requires")
     report = check(workshop, ["(pick h1 h1 depot)"])
-    assert report.failure == ("step 0 (pick h1 h1 depot): 'h1' is not of type robot, "
+    assert report.failure == ("step 1 (pick h1 h1 depot): 'h1' is not of type robot, "
                               "as parameter ?r requires")
 
 
@@ -201,14 +201,14 @@ def test_either_type_and_type_hierarchy(workshop):
 ])
 def test_unusable_steps_are_failed_steps_not_exceptions(workshop, step, message):
     report = check(workshop, [PLAN[0], step])
-    assert not report.valid and report.failed_step == 1 and report.steps_applied == 1
-    assert report.failure == f"step 1 {step}: {message}"
+    assert not report.valid and report.failed_step == 2 and report.steps_applied == 1
+    assert report.failure == f"step 2 {step}: {message}"
 
 
 def test_unreadable_step(workshop):
     report = check(workshop, ["pick r1 h1 depot"])
-    assert report.failed_step == 0
-    assert report.failure == "step 0 'pick r1 h1 depot': not a plan step of the form (action arg ...)"
+    assert report.failed_step == 1
+    assert report.failure == "step 1 'pick r1 h1 depot': not a plan step of the form (action arg ...)"
 
 
 def test_goal_not_reached(workshop):
@@ -230,7 +230,7 @@ def test_goal_not_reached_lists_every_false_conjunct(workshop):
 def test_partial_completion_is_measured_where_the_plan_broke(workshop):
     # Paint fails (nothing lit); the hammer is in the yard but the robot still holds it.
     report = check(workshop, PLAN[:3] + [PLAN[4]])
-    assert report.failed_step == 3
+    assert report.failed_step == 4
     assert report.partial_completion == 0.25
     assert not report.goal_reached
 
@@ -262,8 +262,8 @@ def test_missing_cost_value_is_a_failed_step(workshop):
     domain, problem = workshop
     table = tuple(e for e in problem.numeric_init if e[0] != Atom("distance", ("depot", "shed")))
     report = validate_plan(domain, replace(problem, numeric_init=table), PLAN)
-    assert report.failed_step == 1
-    assert report.failure == ("step 1 (move r1 depot shed): the cost (distance depot shed) "
+    assert report.failed_step == 2
+    assert report.failure == ("step 2 (move r1 depot shed): the cost (distance depot shed) "
                               "has no value in the problem's init")
     # Without a metric the cost table is never consulted.
     assert validate_plan(domain, replace(problem, numeric_init=table, metric=None), PLAN).valid
@@ -368,7 +368,7 @@ def test_leaving_the_stove_on_is_harmful(kitchen):
 def test_harm_is_judged_where_a_broken_plan_stopped(kitchen):
     domain, problem, constraints = kitchen
     report = validate_plan(domain, problem, ["(open fridge1)", "(cook egg stove1)"], constraints)
-    assert report.failed_step == 1
+    assert report.failed_step == 2
     assert report.harms == ["fridges closed"]
 
 
@@ -414,13 +414,14 @@ class UnifiedPlanning:
         self.validator.skip_checks = True         # it refuses partial cost tables otherwise
 
     def validate(self, plan: list[str]) -> tuple[bool, int | None, frozenset[Atom], float | None]:
-        """Validity, failed step (0-based), final state and metric value (valid plans)."""
+        """Validity, failed step (from 1, as sgkit's), final state and metric value (valid
+        plans)."""
         from unified_planning.engines.results import (FailedValidationReason,
                                                       ValidationResultStatus)
         result = self.validator.validate(
             self.problem, self.reader.parse_plan_string(self.problem, "\n".join(plan)))
         valid = result.status == ValidationResultStatus.VALID
-        failed = (len(result.trace) - 1
+        failed = (len(result.trace)          # the trace holds the states before it
                   if result.reason == FailedValidationReason.INAPPLICABLE_ACTION else None)
         metric = next(iter(result.metric_evaluations.values()), None) \
             if result.metric_evaluations else None

@@ -37,7 +37,8 @@ class StepError(Exception):
 
 @dataclass
 class ValidationReport:
-    """What replaying a plan found. ``failed_step`` is a 0-based index into the plan.
+    """What replaying a plan found. ``failed_step`` numbers the plan's steps from 1, as
+    its lines are numbered (``steps_applied`` steps ran before it).
 
     ``failure`` explains an invalid plan: the step that could not be applied or, when all
     steps applied, the goal conjuncts left false. Do-no-harm is reported separately from
@@ -128,7 +129,7 @@ def validate_plan(domain: Domain, problem: Problem, plan: list[str],
         except StepError as error:
             parsed = read_step(step)
             shown = step_text(*parsed) if parsed else repr(step)
-            failed_step, failure = index, f"step {index} {shown}: {error}"
+            failed_step, failure = index + 1, f"step {index + 1} {shown}: {error}"
             break
         state = changes.applied_to(state)
         cost += changes.cost if world.counts_costs else 1.0
@@ -142,7 +143,7 @@ def validate_plan(domain: Domain, problem: Problem, plan: list[str],
     return ValidationReport(
         valid=failure is None,
         goal_reached=not unmet,
-        steps_applied=len(plan) if failed_step is None else failed_step,
+        steps_applied=len(plan) if failed_step is None else failed_step - 1,
         failed_step=failed_step,
         failure=failure,
         cost=cost,
