@@ -301,3 +301,28 @@ def test_cli_errors_are_one_line(tmp_path, capsys):
     assert "no tasks.csv" in capsys.readouterr().err
     assert bench_report_command(["--store", str(tmp_path / "none.jsonl")]) == 2
     assert "no store" in capsys.readouterr().err
+
+
+def test_run_says_its_plan_of_work_and_an_incomplete_last_line(tmp_path, folder, capsys):
+    store = tmp_path / "s.jsonl"
+    store.write_text('{"kind": "result", "planner": "classic", "task": "tr')
+    argv = ["--out", str(store), "--tasks", str(folder), "--planners", "classic",
+            "--split", "train", "--task-type", "LoiL,PaP", "--quiet", "--timeout", "30"]
+    assert bench_run_command(argv) == 0
+    err = capsys.readouterr().err
+    assert f"{store}:1: an incomplete last line (a write was interrupted) is cut off" in err
+    assert (f"2 runs (2 tasks x 1 planners: classic), 0 already in {store}; 2 to do, "
+            "1 at a time, 30 s limit each: at most 60 s") in err
+    assert bench_run_command(argv) == 0
+    assert "0 to do" in capsys.readouterr().err
+
+
+def test_a_second_run_on_a_store_in_use_is_refused(tmp_path, folder, capsys):
+    """Two `bench run`s on one store would both do every missing run."""
+    store = Store(tmp_path / "s.jsonl")
+    with store.locked():
+        code = bench_run_command(["--out", str(store.path), "--tasks", str(folder)])
+    assert code == 2
+    assert "another sgkit bench run is writing this store" in capsys.readouterr().err
+    with store.locked():                      # released when the holder is done
+        pass

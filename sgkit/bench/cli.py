@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from contextlib import ExitStack
 from functools import partial
 from pathlib import Path
 
@@ -34,8 +35,9 @@ def run_parser() -> argparse.ArgumentParser:
     parser.add_argument("--out", required=True, type=output_file,
                         help="the results store (JSON lines; reruns resume it)")
     parser.add_argument("--tasks", type=Path, default=None,
-                        help="task folder with tasks.csv (default: SGPlan seed 0, "
-                             "generated on first use)")
+                        help="task folder with tasks.csv, e.g. one written by `sgkit sgplan "
+                             "generate --out DIR` (default: SGPlan seed 0 in "
+                             "data/sgplan/tasks/seed-0, generated there on first use)")
     parser.add_argument("--planners", type=_names, default=None,
                         help=f"comma-separated, from {','.join(PLANNERS)} (default: all)")
     parser.add_argument("--split", type=_names, default=None, help="comma-separated splits")
@@ -60,28 +62,37 @@ def run_parser() -> argparse.ArgumentParser:
 
 
 def bench_run_command(argv: list[str]) -> int:
-    """``sgkit bench run``: plan, run what the store lacks, print a summary line."""
+    """``sgkit bench run``: plan, say what will run, run what the store lacks, summarise."""
     from .cluster import ClusterUnavailable, dask_results
     from .runner import local_results, plan_runs, run_benchmark
 
     parser = run_parser()
     args = parser.parse_args(argv)
+    hold = ExitStack()
     try:
         chosen = planners(args.planners)
         missing = [why for p in chosen if (why := p.missing())]
         if missing:
             raise ValueError(missing[0])
+        store = Store(args.out)
+        hold.enter_context(store.locked())
+        if args.tasks is None:
+            print(f"sgkit bench run: no --tasks: using {DEFAULT_TASKS_NOTE}", file=sys.stderr)
         tasks = select(load_tasks(args.tasks), args.split, args.task_type, args.limit)
         if args.sample is not None:
             tasks = stratified_sample(tasks, args.sample, args.seed)
         runs, notes = plan_runs(tasks, chosen, args.timeout, args.memory)
-        store = Store(args.out)
-        store.done()
+        done = store.done()
     except (ValueError, FileNotFoundError, StoreError) as error:
+        hold.close()
         print(f"sgkit bench run: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if store.incomplete_line is not None:
+        notes.append(f"{store.path}:{store.incomplete_line}: an incomplete last line (a "
+                     "write was interrupted) is cut off; its run is done again")
     for note in notes:
         print(f"sgkit bench run: {note}", file=sys.stderr)
+    print(work_plan(runs, done, len(tasks), args.jobs, store), file=sys.stderr)
     if args.dask or args.scheduler:
         dispatch = partial(dask_results, scheduler=args.scheduler, workers=args.jobs)
         how = args.scheduler or "dask LocalCluster"
@@ -90,18 +101,70 @@ def bench_run_command(argv: list[str]) -> int:
         how = "local"
     settings = {"jobs": args.jobs, "dispatch": how, "timeout": args.timeout,
                 "memory_mb": args.memory, "tasks": len(tasks)}
-    try:
-        summary = run_benchmark(runs, store, dispatch, argv, not args.quiet, settings)
-    except ClusterUnavailable as error:
-        print(f"sgkit bench run: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print(f"sgkit bench run: interrupted; finished runs are in {store.path}, "
-              "rerun the same command to resume", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    with hold:
+        try:
+            summary = run_benchmark(runs, store, dispatch, argv, not args.quiet, settings)
+        except ClusterUnavailable as error:
+            print(f"sgkit bench run: {error}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except KeyboardInterrupt:
+            print(f"sgkit bench run: interrupted; finished runs are in {store.path}, "
+                  "rerun the same command to resume", file=sys.stderr)
+            return EXIT_INTERRUPTED
     print(f"{summary['ran']} runs done, {summary['skipped']} already in {store.path}; "
           f"{summary['solved']} of {summary['runs']} solved")
     return EXIT_OK
+
+
+#: Where the default tasks come from, said before they are read or generated.
+DEFAULT_TASKS_NOTE = ("the SGPlan tasks of seed 0 in data/sgplan/tasks/seed-0 (generated "
+                      "there on first use: 7080 tasks, about 110 MB, a minute or two); "
+                      "--tasks DIR reads a folder written by `sgkit sgplan generate --out DIR`")
+
+
+def work_plan(runs: list, done: set, tasks: int, jobs: int, store: Store) -> str:
+    """The plan of work, said before starting: how many runs, of what, and how long.
+
+    The bound is every run to do taking its whole limit; the estimate uses the mean wall
+    time of each planner's runs already in the store, or, for planners it has none of, in
+    the committed sample (``benchmarks/results/sgplan_sample.jsonl``), when there is one.
+    """
+    todo = [run for run in runs if run.key not in done]
+    names = list(dict.fromkeys(run.planner.name for run in runs))
+    limit = max((run.timeout for run in runs), default=0.0)
+    bound = sum(run.timeout for run in todo) / jobs
+    text = (f"sgkit bench run: {len(runs)} runs ({tasks} tasks x {len(names)} planners: "
+            f"{', '.join(names)}), {len(runs) - len(todo)} already in {store.path}; "
+            f"{len(todo)} to do, {jobs} at a time, {limit:g} s limit each: at most "
+            f"{_duration(bound)}")
+    means = _mean_wall_times(store.results())
+    sample = SAMPLE_STORE if SAMPLE_STORE.is_file() else None
+    if sample is not None and any(run.planner.name not in means for run in todo):
+        means = _mean_wall_times(Store(sample).results()) | means
+    if todo and all(run.planner.name in means for run in todo):
+        estimate = sum(means[run.planner.name] for run in todo) / jobs
+        text += f", about {_duration(estimate)} at the planners' mean times so far"
+    return text
+
+
+SAMPLE_STORE = (Path(__file__).resolve().parents[2] / "benchmarks" / "results"
+                / "sgplan_sample.jsonl")
+
+
+def _mean_wall_times(records: list[dict]) -> dict[str, float]:
+    times: dict[str, list[float]] = {}
+    for record in records:
+        if isinstance(record.get("wall_time"), (int, float)):
+            times.setdefault(record["planner"], []).append(record["wall_time"])
+    return {name: sum(values) / len(values) for name, values in times.items()}
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
 
 
 def report_parser() -> argparse.ArgumentParser:
@@ -128,6 +191,11 @@ def bench_report_command(argv: list[str]) -> int:
     except (ValueError, StoreError) as error:
         print(f"sgkit bench report: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    store = Store(args.store)
+    store.lines()
+    if store.incomplete_line is not None:
+        print(f"sgkit bench report: {store.path}:{store.incomplete_line}: an incomplete last "
+              "line (a write was interrupted) is left out", file=sys.stderr)
     print(f"wrote {page}")
     return EXIT_OK
 

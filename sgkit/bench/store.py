@@ -7,8 +7,11 @@ time, a ``kill -9``), so the store is built so that an interruption loses nothin
   runner has recorded is on disk before the next run is counted as done;
 * only ever appended to, so earlier results cannot be damaged by a later crash;
 * read back tolerantly: a process killed in the middle of a ``write`` leaves at most one
-  half-written *last* line, which is ignored and cut off before anything is appended. A bad
-  line anywhere else means the file was edited or damaged, and is an error.
+  half-written *last* line, which is ignored (``incomplete_line`` says where, so the
+  commands can say so) and cut off before anything is appended. A bad line anywhere else
+  means the file was edited or damaged, and is an error;
+* written by one ``sgkit bench run`` at a time (:meth:`Store.locked`): two runs on one
+  store would both do every missing run, and each would see the other's records appear.
 
 Two kinds of line share the file: ``"kind": "result"`` (one planner on one task, keyed by
 ``(planner, task)``; rerunning skips the keys present) and ``"kind": "session"`` (one per
@@ -18,10 +21,12 @@ which the report uses to say how the numbers were made.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 Record = dict[str, Any]
 
@@ -36,6 +41,7 @@ class Store:
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
         self._tail_checked = False      # whether a killed write's partial line was cut
+        self.incomplete_line: int | None = None     # its line number, when lines() saw one
 
     def lines(self) -> list[Record]:
         """Every complete line, in file order."""
@@ -51,6 +57,7 @@ class Store:
                 records.append(json.loads(line))
             except json.JSONDecodeError:
                 if number == len(lines):      # the unterminated last line of a killed write
+                    self.incomplete_line = number
                     continue
                 raise StoreError(f"{self.path}:{number}: not a JSON line; the store is "
                                  "damaged (only its last line may be incomplete)") from None
@@ -82,6 +89,23 @@ class Store:
             stream.write(line)
             stream.flush()
             os.fsync(stream.fileno())
+
+    @contextmanager
+    def locked(self) -> Iterator[None]:
+        """Hold the store for this process, or a StoreError if another process holds it.
+
+        An advisory ``flock`` on the file itself: the kernel drops it when the holder
+        exits, however it exits, so a killed run never leaves a stale lock behind.
+        """
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.path, "a") as stream:
+            try:
+                fcntl.flock(stream, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise StoreError(f"{self.path}: another sgkit bench run is writing this store; "
+                                 "wait for it (a rerun then resumes) or use another "
+                                 "--out") from None
+            yield
 
     def _cut_partial_line(self) -> None:
         """Drop an unterminated last line, left by a write that was killed halfway (once per
