@@ -1,32 +1,45 @@
 PYTHON ?= python3
 PY := .venv/bin/python
 STAMP := .venv/.installed
+DATA := tests/data/external/.fetched
+# torch comes from PyTorch's CPU wheel index: the same pin on PyPI is, on Linux, the CUDA
+# build (gigabytes). GPU users pick their build's index, e.g.
+#   make TORCH_INDEX=https://download.pytorch.org/whl/cu128 lab
+TORCH_INDEX ?= https://download.pytorch.org/whl/cpu
+# Jupyter refuses to start as root (containers, cloud notebooks) unless told it may.
+LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
-.PHONY: venv .venv test test-slow lab demo bench screenshots clean
+.PHONY: venv .venv test-data test test-slow lab demo bench screenshots clean
 
 venv .venv: $(STAMP)
-	$(PY) scripts/fetch_test_data.py
 
-# Reinstall only when pyproject.toml changes.
+# Reinstall only when pyproject.toml changes. torch first, from TORCH_INDEX (pip prefers
+# what it finds in a local --find-links folder, as on the project's build machine).
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv .venv
 	$(PY) -m pip install --upgrade pip
+	$(PY) -m pip install --index-url $(TORCH_INDEX) "torch==2.13.0"
 	$(PY) -m pip install -e ".[test,peers]"
 	touch $@
 
-test: venv
+# The public PDDL files of the tests (PDDLGym and ALFWorld wheels): only the tests need them.
+test-data: $(DATA)
+$(DATA): scripts/fetch_test_data.py | $(STAMP)
+	$(PY) scripts/fetch_test_data.py
+
+test: venv test-data
 	$(PY) -m pytest -m "not slow"
 
-test-slow: venv
+test-slow: venv test-data
 	$(PY) -m pytest -m slow
 
 lab: venv
-	.venv/bin/jupyter lab notebooks/
+	.venv/bin/jupyter lab $(LAB_FLAGS) notebooks/
 
 demo: venv
 	.venv/bin/sgkit plan sgkit/data/blocks/domain.pddl sgkit/data/blocks/demo.pddl
 
-bench: venv
+bench: venv test-data
 	$(PY) benchmarks/planner_speed.py
 
 screenshots: venv

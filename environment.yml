@@ -1,5 +1,8 @@
 # Conda environment; keep in sync with pyproject.toml (checked by tests/test_project_setup.py).
-# Then install the project itself with: pip install --no-deps -e .
+# From the checkout's root: conda env create -f environment.yml && conda activate sgkit
+# (the pip step installs torch's CPU build and sgkit itself, editable). Then the tests:
+#   python scripts/fetch_test_data.py && python -m pytest -m "not slow"
+# GPU users: replace the --extra-index-url below by their CUDA build's index.
 name: sgkit
 channels:
   - conda-forge
@@ -14,6 +17,7 @@ dependencies:
   - ipywidgets
   - jupyterlab
   - pip:
+      - --extra-index-url https://download.pytorch.org/whl/cpu
       - meshcat
       - torch==2.13.0
       # test extra
@@ -27,3 +31,5 @@ dependencies:
       - pyperplan
       - up-fast-downward
       - dask[distributed]
+      # sgkit itself (its dependencies are all above)
+      - -e .

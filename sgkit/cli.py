@@ -217,6 +217,16 @@ def house_generate_command(args: argparse.Namespace) -> int:
     return generate(args.out, args.seed, args.limit)
 
 
+def blocks_generate_command(args: argparse.Namespace) -> int:
+    from .learning.suites import blocks_suite, write_suite
+
+    suite = blocks_suite(args.suite)
+    write_suite(suite, args.out)
+    print(f"wrote Blocks suite {args.suite} to {args.out}: domain.pddl, "
+          f"{len(suite.train)} problems in train/, {len(suite.test)} in test/")
+    return EXIT_OK
+
+
 def prune_command(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -308,6 +318,18 @@ def build_parser() -> argparse.ArgumentParser:
     house_generate.add_argument("--seed", type=int, default=0)
     house_generate.add_argument("--limit", type=positive_int, default=None)
     house_generate.set_defaults(run=house_generate_command)
+
+    blocks = commands.add_parser("blocks", help="the Blocks suites of the learning experiments")
+    blocks_commands = blocks.add_subparsers(dest="blocks_command", required=True,
+                                            parser_class=Parser)
+    blocks_generate = blocks_commands.add_parser(
+        "generate", help="write a suite's domain and train/test problems (for sgkit train)")
+    blocks_generate.add_argument("--suite", choices=["a", "b"], default="b",
+                                 help="a: 17-25 blocks to train, 110-155 to test; "
+                                      "b: 10-15 and 15-55 (default b)")
+    blocks_generate.add_argument("--out", type=output_folder, required=True,
+                                 help="output folder")
+    blocks_generate.set_defaults(run=blocks_generate_command)
 
     prune = commands.add_parser("prune", help="SCRUB-style rule-based pruning of a problem")
     prune.add_argument("domain")

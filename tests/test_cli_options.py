@@ -147,3 +147,51 @@ def test_a_closed_pipe_ends_quietly():
     child.stdout.close()                             # every write to stdout now fails
     err = child.stderr.read().decode()
     assert child.wait(timeout=120) == 141 and err == ""    # 141: as a tool ended by SIGPIPE
+
+
+# --- progress lines ---------------------------------------------------------------------------
+
+def test_progress_to_a_file_is_a_line_every_period(monkeypatch, tmp_path):
+    """With stderr not a terminal, no '\\r'-joined line: one line per PERIOD seconds."""
+    import io
+
+    from sgkit import progress as module
+
+    clock = iter(range(0, 10_000, 1))            # each tqdm clock reading: one more second
+    monkeypatch.setattr("tqdm.std.time", lambda: float(next(clock)))
+    log = io.StringIO()
+    bar = module.progress(total=100, desc="work", file=log)
+    for _ in range(100):
+        bar.update()
+    bar.close()
+    lines = log.getvalue().splitlines()
+    assert "\r" not in log.getvalue() and 5 <= len(lines) <= 40
+    assert lines[-1].startswith("work: 100%")
+
+
+def test_training_that_stops_early_ends_its_bar_and_says_why(capsys):
+    """A loss that never improves: training stops after ``patience`` epochs, and the bar
+    ends at 100% of the epochs run (not at 3%, which looks like a crash)."""
+    import torch
+
+    from sgkit.learning.training import TrainConfig, fit
+
+    network = torch.nn.Linear(1, 1)
+    history = fit(network, [0, 1], [], lambda group: None,
+                  lambda net, batch: (net.weight * 0).sum() + 1.0,
+                  TrainConfig(epochs=100, patience=2), "training")
+    assert len(history) == 3
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "100%" in last and "3/3" in last
+    assert "stopped early: no better loss in 2 epochs; kept epoch 1" in last
+
+
+def test_blocks_generate_writes_a_suite_sgkit_train_reads(capsys, tmp_path):
+    from sgkit.learning.suites import blocks_suite, load_folder
+
+    code, _ = run(capsys, ["blocks", "generate", "--suite", "b", "--out", str(tmp_path / "b")])
+    assert code == 0
+    domain, train = load_folder(tmp_path / "b" / "train", tmp_path / "b" / "domain.pddl")
+    suite = blocks_suite("b")
+    assert [len(p.objects) for p in train] == [len(p.objects) for p in suite.train]
+    assert len(list((tmp_path / "b" / "test").glob("problem*.pddl"))) == len(suite.test)

@@ -27,7 +27,9 @@ def environment_yml_dependencies():
         if not line[0].isspace():
             in_deps = line == "dependencies:"
         elif in_deps and line.lstrip().startswith("- ") and not line.endswith(":"):
-            items.append(line.lstrip()[2:])
+            item = line.lstrip()[2:]
+            if not item.startswith("-"):            # pip options: an index, `-e .`
+                items.append(item)
     deps = parse_requirements(items)
     del deps["python"], deps["pip"]
     return deps
@@ -51,6 +53,36 @@ def test_ci_run_calls_make_test():
     ci_run = ROOT / ".ci" / "run"
     assert os.access(ci_run, os.X_OK)
     assert "make test" in [line.strip() for line in ci_run.read_text().splitlines()]
+
+
+def test_torch_comes_from_the_cpu_index_everywhere():
+    """`make` and conda both install the CPU build; one variable switches the Makefile."""
+    cpu = "https://download.pytorch.org/whl/cpu"
+    makefile = (ROOT / "Makefile").read_text()
+    assert f"TORCH_INDEX ?= {cpu}" in makefile
+    assert '--index-url $(TORCH_INDEX) "torch==2.13.0"' in makefile
+    assert f"- --extra-index-url {cpu}" in (ROOT / "environment.yml").read_text()
+
+
+def test_conda_installs_sgkit_itself():
+    assert "      - -e ." in (ROOT / "environment.yml").read_text().splitlines()
+
+
+def test_lab_and_demo_do_not_fetch_the_test_data():
+    """Only the tests need the PDDLGym and ALFWorld wheels; `make lab` runs offline."""
+    rules = {}
+    for line in (ROOT / "Makefile").read_text().splitlines():
+        if ":" in line and not line.startswith(("\t", " ", "#")) and "=" not in line:
+            target, _, prerequisites = line.partition(":")
+            rules[target.strip()] = prerequisites.split()
+    assert rules["lab"] == rules["demo"] == ["venv"] and rules["venv .venv"] == ["$(STAMP)"]
+    assert "test-data" in rules["test"] and "test-data" in rules["test-slow"]
+
+
+def test_lab_may_run_as_root():
+    makefile = (ROOT / "Makefile").read_text()
+    assert "LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root,)" in makefile
+    assert ".venv/bin/jupyter lab $(LAB_FLAGS) notebooks/" in makefile
 
 
 def test_console_script_entry_point():

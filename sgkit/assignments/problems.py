@@ -4,8 +4,9 @@ A function that is only right on the examples it was written against has not bee
 understood, so the checkers grade on other problems: Blocks worlds generated with seeds the
 notebooks never use, an SGPlan kitchen task (cool a bottle; its actions cost 0, 1 or 5, so
 costs matter) and PDDLGym's gripper, logistics and ferry problems. The PDDLGym files are
-the ones ``make venv`` extracts into ``tests/data/external/`` (git-ignored); in an
-installation without them the checkers grade on the generated problems alone.
+the ones ``make test-data`` (part of ``make test``) extracts into ``tests/data/external/``
+(git-ignored); without them (``make lab`` does not fetch them) the checkers grade on the
+generated problems alone.
 
 None of these tasks has conditional effects, so a student's relaxation can ignore them.
 """

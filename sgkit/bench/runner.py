@@ -285,7 +285,7 @@ def run_benchmark(runs: list[Run], store: Store, dispatch: Dispatch | None = Non
     ``dispatch`` turns runs into records (default: this process); the store is written only
     here, by one process, so records never interleave. Returns counts for a summary line.
     """
-    from tqdm.auto import tqdm     # a widget in a notebook, text in a terminal
+    from ..progress import progress as progress_bar
 
     done = store.done()
     todo = [run for run in runs if run.key not in done]
@@ -296,9 +296,9 @@ def run_benchmark(runs: list[Run], store: Store, dispatch: Dispatch | None = Non
                   "runs": len(runs), "todo": len(todo), **(settings or {})})
     wanted = {run.key for run in runs}
     solved = sum(r["solved"] for r in store.results() if (r["planner"], r["task"]) in wanted)
-    bar = tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run", file=sys.stderr,
-               disable=not progress, dynamic_ncols=True)
-    bar.set_postfix(solved=solved)
+    bar = progress_bar(total=len(runs), initial=len(runs) - len(todo), unit="run",
+                       disable=not progress, dynamic_ncols=True)
+    bar.set_postfix(solved=solved, refresh=False)
     ran = 0
     try:
         for result in (dispatch or local_results)(todo):
@@ -306,7 +306,7 @@ def run_benchmark(runs: list[Run], store: Store, dispatch: Dispatch | None = Non
             ran += 1
             solved += result["solved"]
             bar.update()
-            bar.set_postfix(solved=solved)
+            bar.set_postfix(solved=solved, refresh=False)
     finally:
         bar.close()
     store.append({"kind": "session-end", "elapsed": round(time.time() - started, 2),

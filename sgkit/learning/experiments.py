@@ -19,7 +19,7 @@ import time
 from collections.abc import Mapping, Sequence
 
 import pandas as pd
-from tqdm.auto import tqdm
+from ..progress import progress as progress_bar
 
 from ..bench.planners import planners
 from ..bench.runner import solve_with_peer
@@ -106,7 +106,7 @@ def run(methods: Mapping[str, Method], domain: Domain, problems: Sequence[Proble
     from interference.
     """
     rows = []
-    bar = tqdm(total=len(methods) * len(problems), disable=not progress, desc="runs")
+    bar = progress_bar(total=len(methods) * len(problems), disable=not progress, desc="runs")
     for problem in problems:
         for name, method in methods.items():
             start, cpu = time.perf_counter(), cpu_seconds()

@@ -34,7 +34,7 @@ from pathlib import Path
 
 from ..domains.blocks import blocks_domain, generate
 from ..domains.pddlgym import load, problem_files
-from ..pddl import Domain, Problem
+from ..pddl import Domain, Problem, write_domain, write_problem
 
 
 @dataclass(frozen=True)
@@ -87,6 +87,23 @@ def blocks_suite(name: str) -> Suite:
         _problems(name, "train", spec.train_count, spec.train_blocks, spec.train_goal, 0),
         _problems(name, "test", spec.test_count, spec.test_blocks, spec.test_goal,
                   TEST_SEED_OFFSET))
+
+
+def write_suite(suite: Suite, out: str | Path) -> list[Path]:
+    """Write ``suite`` as files (what ``sgkit blocks generate`` does), so that ``sgkit
+    train`` and ``sgkit plan`` can read it: ``domain.pddl`` and ``train/`` and ``test/``
+    folders of ``problemNN.pddl`` files, in the suite's order. The written paths."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [out / "domain.pddl"]
+    written[0].write_text(write_domain(suite.domain))
+    for split, problems in (("train", suite.train), ("test", suite.test)):
+        (out / split).mkdir(exist_ok=True)
+        for index, problem in enumerate(problems):
+            path = out / split / f"problem{index:02d}.pddl"
+            path.write_text(write_problem(problem))
+            written.append(path)
+    return written
 
 
 def load_folder(folder: str | Path, domain_file: str | Path | None = None

@@ -39,9 +39,9 @@ from typing import Callable, Iterator, Sequence, TypeVar, Union
 import torch
 from torch import nn
 from torch.nn.functional import logsigmoid
-from tqdm import tqdm
 
 from ..options import Parser, output_file, positive_int
+from ..progress import progress as progress_bar
 from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
 from .graphs import (ObjectGraph, Vocabulary, disjoint_union, goal_variables,
@@ -341,7 +341,7 @@ def train(examples: Sequence[Example], config: TrainConfig = TrainConfig(),
     The vocabulary comes from the first example's domain; every other domain must fit it.
     Goal variables become nodes (:mod:`.graphs`) when some training goal has them.
     Without a validation split (too few examples), early stopping watches the training loss.
-    ``progress`` shows a tqdm bar with one tick per epoch.
+    ``progress`` shows a bar with one tick per epoch (:mod:`sgkit.progress`).
     """
     if not examples:
         raise ValueError("train needs at least one labelled problem")
@@ -372,10 +372,10 @@ def fit(network: nn.Module, training: list[Item], validation: list[Item],
     optimizer = torch.optim.Adam(network.parameters(), lr=config.lr)
     shuffle = torch.Generator().manual_seed(config.seed)
     history: list[dict] = []
-    best_loss, best_state, stale = math.inf, None, 0
-    epochs = tqdm(range(1, config.epochs + 1), desc=description, unit="epoch",
-                  disable=not progress)
-    for epoch in epochs:
+    best_loss, best_state, best_epoch, stale = math.inf, None, 0, 0
+    bar = progress_bar(total=config.epochs, desc=description, unit="epoch",
+                       disable=not progress)
+    for epoch in range(1, config.epochs + 1):
         network.train()
         order = torch.randperm(len(training), generator=shuffle).tolist()
         losses = []
@@ -392,15 +392,20 @@ def fit(network: nn.Module, training: list[Item], validation: list[Item],
             val_loss = loss(network, held_out).item() if held_out is not None else None
         history.append({"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss})
         watched = train_loss if val_loss is None else val_loss
-        epochs.set_postfix(loss=f"{train_loss:.4f}",
-                           val=f"{val_loss:.4f}" if val_loss is not None else "-")
+        bar.set_postfix(loss=f"{train_loss:.4f}", refresh=False,
+                        val=f"{val_loss:.4f}" if val_loss is not None else "-")
+        bar.update()
         if watched < best_loss - 1e-6:
-            best_loss, stale = watched, 0
+            best_loss, best_epoch, stale = watched, epoch, 0
             best_state = {k: v.clone() for k, v in network.state_dict().items()}
         else:
             stale += 1
-            if stale >= config.patience:
+            if stale >= config.patience:      # end the bar at 100% of what ran, and say why
+                bar.total = epoch
+                bar.set_postfix_str(f"stopped early: no better loss in {config.patience} "
+                                    f"epochs; kept epoch {best_epoch}", refresh=False)
                 break
+    bar.close()
     network.load_state_dict(best_state)
     return history
 
@@ -455,7 +460,7 @@ def train_command(argv: list[str]) -> int:
             raise ValueError(f"no problem files match {args.problems}")
         start = time.perf_counter()
         examples = []
-        for path in tqdm(paths, desc=f"{args.labels} labels", unit="problem"):
+        for path in progress_bar(paths, desc=f"{args.labels} labels", unit="problem"):
             domain, problem = load(args.domain, path)
             examples.append((domain, problem, set(labeler(domain, problem))))
         label_time = time.perf_counter() - start
@@ -469,9 +474,11 @@ def train_command(argv: list[str]) -> int:
         return 2
     best = min(model.history, key=lambda h: h["val_loss"] if h["val_loss"] is not None
                else h["train_loss"])
+    stopped = (f", stopped early: no better loss in {config.patience} epochs"
+               if len(model.history) < config.epochs else "")
     print(f"labelled {len(examples)} problems in {label_time:.1f} s; trained {args.model} for "
-          f"{len(model.history)} epochs in {time.perf_counter() - start:.1f} s "
-          f"(best epoch {best['epoch']}); wrote {args.out}")
+          f"{len(model.history)} of {config.epochs} epochs in {time.perf_counter() - start:.1f} s "
+          f"(best epoch {best['epoch']}{stopped}); wrote {args.out}")
     return 0
 
 

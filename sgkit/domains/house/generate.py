@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import csv
 import io
-import sys
 import time
 from collections.abc import Iterable
 from pathlib import Path
@@ -30,7 +29,7 @@ COLUMNS = ("id", "split", "task_type", "k", "slots", "house", "floor_plans", "it
 def write_tasks(out: str | Path, seed: int = 0, limit: int | None = None,
                 progress: bool = False) -> list[TaskSpec]:
     """Write the domain, the problems and ``tasks.csv`` of the task set into ``out``."""
-    from tqdm import tqdm
+    from ...progress import progress as progress_bar
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -39,8 +38,8 @@ def write_tasks(out: str | Path, seed: int = 0, limit: int | None = None,
         (out / split).mkdir(exist_ok=True)
     specs = generate_tasks(seed, limit)
     rows = []
-    for spec in tqdm(specs, desc="writing house tasks", unit="task", file=sys.stderr,
-                     disable=not progress):
+    for spec in progress_bar(specs, desc="writing house tasks", unit="task",
+                             disable=not progress):
         problem = task_problem(spec)
         (out / spec.problem_file).write_text(write_problem(problem))
         rows.append(index_row(spec, len(problem.objects)))

@@ -29,7 +29,6 @@ from __future__ import annotations
 import csv
 import io
 import random
-import sys
 import time
 from dataclasses import dataclass
 from functools import cache
@@ -311,11 +310,10 @@ def check_tasks(specs: list[TaskSpec], jobs: int = 1, progress: bool = False) ->
 
 def _map(function: Callable[[T], R], items: list[T], jobs: int, progress: bool,
          label: str) -> Iterator[R]:
-    """``map`` in input order, over ``jobs`` processes, with a tqdm bar on stderr."""
-    from tqdm import tqdm
+    """``map`` in input order, over ``jobs`` processes, with a progress bar on stderr."""
+    from ...progress import progress as progress_bar
 
-    bar = tqdm(total=len(items), desc=label, unit="task", file=sys.stderr,
-               disable=not progress)
+    bar = progress_bar(total=len(items), desc=label, unit="task", disable=not progress)
     if jobs <= 1:
         results: Iterable[R] = map(function, items)
         pool = None
