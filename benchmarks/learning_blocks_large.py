@@ -299,14 +299,14 @@ def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
          f"{mean['random'] / mean['PLOI']:.1f}x (CPU time: {cpu['random'] / cpu['PLOI']:.1f}x)"),
     ]
     if FD_PLAIN in mean.index:
-        checks.append(("beside the issue: >= 20x faster than plain FD, the thesis's "
+        checks.append(("also: >= 20x faster than plain FD, the thesis's "
                        "baseline", mean[FD_PLAIN] / mean["PLOI"] >= 20,
                        f"{mean[FD_PLAIN] / mean['PLOI']:.1f}x"))
-        checks.append(("beside the issue, FD on both sides: PLOI over FD >= 20x faster "
+        checks.append(("also, FD on both sides: PLOI over FD >= 20x faster "
                        "than plain FD",
                        mean[FD_PLAIN] / mean[FD_PLOI] >= 20,
                        f"{mean[FD_PLAIN] / mean[FD_PLOI]:.1f}x"))
-    lines = ["| target (issue 5) | measured | met |", "|---|---|---|"]
+    lines = ["| target (PLOI on suite a) | measured | met |", "|---|---|---|"]
     lines += [f"| {name} | {value} | {'yes' if ok else 'no'} |" for name, ok, value in checks]
     return "\n".join(lines), ratios
 

@@ -305,7 +305,7 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, training: list[dict],
     command = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
     start, end = loads
     parts = [
-        "# Learning to plan on scene graphs: SGPlan test-unseen and houses (issue 5)",
+        "# Learning to plan on scene graphs: SGPlan test-unseen and houses",
         "",
         f"Command: `python benchmarks/{command}`  ",
         f"Date: {datetime.now().isoformat(timespec='seconds')}; machine: {machine()}; "
@@ -322,7 +322,7 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, training: list[dict],
         "The thesis has no numbers to print beside these: it stopped at Blocks (4.2) and "
         "named scene graphs as future work (5).",
         "",
-        "## Target (issue 5): houses, Rearrangement(10)",
+        "## Target: houses, Rearrangement(10), every task solved, in under 1 s, faster than plain planning and SCRUB",
         "",
         target(rows),
         "",

@@ -446,7 +446,7 @@ def ratio_row(group: str, times: dict[str, float], limits: dict[str, float]) -> 
         if slow in times and fast in times:
             row[f"{slow} / {fast}"] = ratio(times[slow], times[fast], limits[slow], limits[fast])
     if group.startswith("blocks") and set(PLANNERS) - {"sgkit-gbfs"} <= times.keys():
-        row["issue 2 target"] = target(group, times, limits["pyperplan"])
+        row["target: no slower than FD, >= 10x pyperplan from 50 blocks"] = target(group, times, limits["pyperplan"])
     return row
 
 
@@ -558,7 +558,7 @@ def report(runs: list[Run], planners: list[str], limits: dict[str, float], comma
         "## Ratios of median times (above 1x: sgkit is faster)",
         "",
         "`> X` means the other planner timed out, so the true ratio is larger. "
-        "Targets from issue 2: sgkit no slower than Fast Downward on every Blocks size, and "
+        "Targets: sgkit no slower than Fast Downward on every Blocks size, and "
         "at least 10x faster than pyperplan from 50 blocks up (FD here is the faster of its "
         "two configurations).",
         "",

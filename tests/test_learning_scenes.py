@@ -127,7 +127,7 @@ def test_rearrangement_tasks_are_reproducible_and_in_the_test_houses(script):
 def test_quick_run_writes_the_report_figures_and_results(script, tmp_path):
     assert script.main(["--quick", "--out", str(tmp_path)]) == 0
     page = (tmp_path / "learning_scenes.md").read_text()
-    assert "## Target (issue 5)" in page and "load average" in page
+    assert "## Target: houses, Rearrangement(10)" in page and "load average" in page
     for figure in ("times", "objects"):
         assert (tmp_path / "figures" / f"learning_scenes-{figure}.png").stat().st_size > 0
     with open(tmp_path / "results" / "learning_scenes.csv", newline="") as f:

@@ -2,8 +2,9 @@
 
 A number without its conditions cannot be compared, so the page starts with what the store
 recorded about each ``sgkit bench run`` (command, machine, load average, duration) and the
-command line of every planner, then gives issue 4's targets, then the thesis's tables with
-the thesis's own numbers beneath ours, labelled as such.
+command line of every planner, then its targets (sgkit classic solves every task with a
+valid plan, no slower than FD lama-first), then the thesis's tables with the thesis's own
+numbers beneath ours, labelled as such.
 """
 
 from __future__ import annotations
@@ -114,7 +115,7 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
         "The limit is wall-clock too, so other work on the machine (see the load averages "
         "above) slows every planner and can push runs near the limit over it.",
         "",
-        "## Issue 4 targets",
+        "## Targets: sgkit classic solves every task with a valid plan, no slower than FD lama-first",
         "",
         *reports.target(df),
         "",
