@@ -177,7 +177,11 @@ BLOCKS = """(define (domain b) (:requirements :strips :typing) (:types block)
     (BLOCKS.replace("(define (domain b)", "(define (problem b)"), "expected '\\(domain name\\)'", 1, 9),
     ("", "empty input", 1, 1),
     ("\x00\x01garbage", "binary data", 1, 1),
+    (BLOCKS.replace("(clear ?x) (clear", "(clear ?x)\x00(clear"), "binary data", 4, 35),
     ("hello", "expected '\\('", 1, 1),
+    ("(" * 50_000, "nested more than 200 levels deep", 1, 201),
+    (BLOCKS.replace("(domain b)", "(domain ?b)"), "the variable '\\?b'", 1, 17),
+    (BLOCKS.replace(":action move", ":action ?move"), "the variable '\\?move'", 3, 12),
 ])
 def test_malformed_domains_give_located_errors(text, words, line, column):
     assert parse_domain(BLOCKS).name == "b"       # the unmodified text parses
@@ -258,6 +262,23 @@ def test_corrupted_real_files_only_ever_raise_pddl_errors(pddlgym_dir):
                     assert error.line is None or error.line >= 1
                     outcomes["error"] += 1
     assert outcomes["error"] > 100      # the damage was real
+
+
+def test_invalid_utf8_is_located_by_line_and_column(tmp_path):
+    path = tmp_path / "latin1.pddl"
+    path.write_bytes(BLOCKS.replace("(on ?x ?y) (not", "(on ?x ?y) (not ; caf\xe9").encode("latin-1"))
+    with pytest.raises(PDDLError, match="not a text file") as caught:
+        load_domain(path)
+    assert (caught.value.line, caught.value.column) == (5, 40)
+
+
+def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.pddl"
+    path.write_bytes(b"\xef\xbb\xbf" + BLOCKS.encode())
+    assert load_domain(path).name == "b"
+    with pytest.raises(PDDLError) as caught:           # columns still count from 1
+        parse_domain("\ufeff" + BLOCKS.replace(":effect", ":effects"))
+    assert (caught.value.line, caught.value.column) == (5, 6)
 
 
 def test_unreadable_files_are_pddl_errors(tmp_path):
