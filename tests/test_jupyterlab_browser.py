@@ -38,6 +38,9 @@ def notebook(tmp_path_factory):
     the cells' prompts, and a folder for screenshots."""
     root = tmp_path_factory.mktemp("lab") / "notebooks"
     shutil.copytree(NOTEBOOKS, root, ignore=shutil.ignore_patterns(".ipynb_checkpoints"))
+    start = root / START                  # the interactive 3D view is off by default (light)
+    assert "INTERACTIVE = False" in start.read_text()
+    start.write_text(start.read_text().replace("INTERACTIVE = False", "INTERACTIVE = True"))
     with browser.jupyter_lab(root) as lab, browser.chromium() as page:
         browser.open_notebook(page, lab, START)
         prompts = browser.run_all_cells(page, timeout=300)

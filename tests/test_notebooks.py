@@ -9,6 +9,9 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
+#: The executed ``00_start_here`` with its outputs stays under this (0.98 MB now; 2.1 MB
+#: when it embedded meshcat's 1.2 MB viewer by default).
+LIGHT_START_BYTES = 1_200_000
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
 
 
@@ -35,3 +38,5 @@ def test_notebook_runs_top_to_bottom(path, tmp_path):
     errors = [output for cell in notebook.cells if cell.cell_type == "code"
               for output in cell.outputs if output.output_type == "error"]
     assert errors == []
+    if path.stem == "00_start_here":      # students save it run: no 1.2 MB 3D viewer inside
+        assert len(nbformat.writes(notebook)) < LIGHT_START_BYTES

@@ -259,6 +259,22 @@ def test_show_scene_gives_a_notebook_an_iframe_of_the_page(small):
     assert "&lt;html&gt;" in shown.data
 
 
+def test_scene_picture_is_the_light_view_with_a_box_per_item(small):
+    """One box per receptacle, object and the robot, the highlighted one red, as a picture
+    of a few tens of KB (a show_scene view carries meshcat's 1.2 MB viewer)."""
+    import io
+
+    ax = scene3d.scene_picture(small, highlight=["apple_1"])
+    items = len(small.nodes("receptacle")) + len(small.nodes("object")) + 1
+    assert len(ax.collections) == items
+    reds = [c for c in ax.collections                 # shaded, but red above all
+            if (lambda r, g, b, a: r > 2 * g and r > 2 * b)(*c.get_facecolor()[0])]
+    assert len(reds) == 1
+    picture = io.BytesIO()
+    ax.figure.savefig(picture, format="png")
+    assert len(picture.getvalue()) < 200_000
+
+
 def test_importing_sgkit_viz_does_not_import_matplotlib_or_meshcat():
     code = ("import sys, sgkit.viz; heavy = [m for m in ('matplotlib', 'meshcat') "
             "if m in sys.modules]; assert not heavy, heavy; sgkit.viz.static_html; "

@@ -7,7 +7,8 @@ same way and none of them defines code another one needs:
 * ``graphs``: :func:`draw_scene_graph`, a scene graph drawn layer by layer with matplotlib,
   coloured by layer or by a score, and :func:`plan_nodes`, the nodes a plan touches;
 * ``scene3d``: :func:`draw_scene`, :func:`animate_plan`, :func:`static_html` and
-  :func:`show_scene`, the scene in 3D with meshcat and the robot walking a plan;
+  :func:`show_scene`, the scene in 3D with meshcat and the robot walking a plan, and
+  :func:`scene_picture`, a still 3D picture with matplotlib;
 * ``plots``: :func:`expansions_chart`, :func:`plan_time_chart`, :func:`training_curves`
   and :func:`grouped_bars`, the planning diagnostics, and the learning experiments'
   figures :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`.
@@ -25,7 +26,7 @@ from .source import show_source
 _LAZY = {
     "draw_scene_graph": "graphs", "plan_nodes": "graphs", "SceneDrawing": "graphs",
     "draw_scene": "scene3d", "animate_plan": "scene3d", "static_html": "scene3d",
-    "show_scene": "scene3d",
+    "show_scene": "scene3d", "scene_picture": "scene3d",
     "expansions_chart": "plots", "plan_time_chart": "plots", "training_curves": "plots",
     "grouped_bars": "plots", "table_7_times": "plots", "figure_19": "plots",
     "figure_20": "plots", "save_figure": "plots",

@@ -14,7 +14,8 @@ task takes the steps it does. This module draws a :class:`~sgkit.scenegraph.Scen
   robot gliding from place to place and the objects it carries riding on top of it;
 * :func:`static_html` writes all of it as one self-contained page, meshcat's JavaScript
   bundle included, that opens offline in any browser; :func:`show_scene` shows that page
-  in a notebook cell.
+  in a notebook cell, and :func:`scene_picture` draws one scene as a still matplotlib
+  picture, the light view for a notebook that is saved with its outputs.
 
 meshcat normally sends its drawing commands to a viewer server over ZeroMQ. A page needs
 none: :class:`Recorder` takes the server's place and keeps the commands, so drawing, saving
@@ -366,6 +367,42 @@ def static_html(scene: SceneGraph | Sequence[SceneGraph], labels: bool = True,
     With a live ``vis`` the page comes from its server, with whatever else it shows.
     """
     return _draw(scene, vis, labels, highlight, frames_per_step).static_html()
+
+
+def scene_picture(scene: SceneGraph, highlight: Iterable[str] = (), labels: bool = False,
+                  ax=None):
+    """The same boxes, drawn by matplotlib as one still picture: the light 3D view.
+
+    A :func:`show_scene` view carries meshcat's viewer (about 1.2 MB) into the notebook
+    that shows it; a picture is a few tens of KB, so a notebook a student saves and
+    commits stays small. The layout is :func:`layout`'s, receptacles translucent, objects
+    solid, ``highlight`` in red, the robot a blue column. Returns the matplotlib axes.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import to_rgba
+
+    centres = layout(scene)
+    highlighted = set(highlight)
+    if ax is None:
+        ax = plt.figure(figsize=(7, 5)).add_subplot(projection="3d")
+    boxes = [(node, box_size(scene, node), COLOURS[layer], alpha)
+             for layer, alpha in (("receptacle", 0.25), ("object", 1.0))
+             for node in scene.nodes(layer)]
+    if "agent" in centres:
+        boxes.append(("agent", (2 * AGENT_RADIUS, AGENT_HEIGHT, 2 * AGENT_RADIUS),
+                      COLOURS["agent"], 1.0))
+    for node, (w, h, d), colour, alpha in boxes:
+        colour = COLOURS["highlight"] if node in highlighted else colour
+        x, y, z = centres[node]            # AI2-THOR's y is up: matplotlib's z
+        ax.bar3d(x - w / 2, z - d / 2, y - h / 2, w, d, h, shade=True,
+                 color=to_rgba(f"#{colour:06x}", alpha))
+        if labels or node in highlighted:
+            ax.text(x, z, y + h / 2 + 0.1, node, fontsize=7)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m)")
+    ax.set_zlabel("height (m)")
+    ax.set_title(scene.graph.graph.get("name", ""))
+    return ax
 
 
 def show_scene(scene: SceneGraph | Sequence[SceneGraph], height: int = 480, labels: bool = True,
