@@ -322,7 +322,8 @@ def report(args: argparse.Namespace, rows: pd.DataFrame, training: list[dict],
         "The thesis has no numbers to print beside these: it stopped at Blocks (4.2) and "
         "named scene graphs as future work (5).",
         "",
-        "## Target: houses, Rearrangement(10), every task solved, in under 1 s, faster than plain planning and SCRUB",
+        "## Target: houses, Rearrangement(10), every task solved, in under 1 s, faster than "
+        "plain planning and SCRUB",
         "",
         target(rows),
         "",

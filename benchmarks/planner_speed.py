@@ -439,6 +439,9 @@ RATIOS = (("pyperplan", "sgkit"), ("fd-ff", "sgkit"), ("fd-lama-first", "sgkit")
           ("pyperplan", "sgkit-gbfs"))
 
 
+TARGET = "target: no slower than FD, >= 10x pyperplan from 50 blocks"   # a table column
+
+
 def ratio_row(group: str, times: dict[str, float], limits: dict[str, float]) -> dict[str, str]:
     """Times of other planners over sgkit's, per group: above 1x means sgkit is faster."""
     row = {"group": group}
@@ -446,7 +449,7 @@ def ratio_row(group: str, times: dict[str, float], limits: dict[str, float]) -> 
         if slow in times and fast in times:
             row[f"{slow} / {fast}"] = ratio(times[slow], times[fast], limits[slow], limits[fast])
     if group.startswith("blocks") and set(PLANNERS) - {"sgkit-gbfs"} <= times.keys():
-        row["target: no slower than FD, >= 10x pyperplan from 50 blocks"] = target(group, times, limits["pyperplan"])
+        row[TARGET] = target(group, times, limits["pyperplan"])
     return row
 
 

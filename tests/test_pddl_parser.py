@@ -266,7 +266,8 @@ def test_corrupted_real_files_only_ever_raise_pddl_errors(pddlgym_dir):
 
 def test_invalid_utf8_is_located_by_line_and_column(tmp_path):
     path = tmp_path / "latin1.pddl"
-    path.write_bytes(BLOCKS.replace("(on ?x ?y) (not", "(on ?x ?y) (not ; caf\xe9").encode("latin-1"))
+    text = BLOCKS.replace("(on ?x ?y) (not", "(on ?x ?y) (not ; caf\xe9")
+    path.write_bytes(text.encode("latin-1"))
     with pytest.raises(PDDLError, match="not a text file") as caught:
         load_domain(path)
     assert (caught.value.line, caught.value.column) == (5, 40)

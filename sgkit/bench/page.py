@@ -115,7 +115,8 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
         "The limit is wall-clock too, so other work on the machine (see the load averages "
         "above) slows every planner and can push runs near the limit over it.",
         "",
-        "## Targets: sgkit classic solves every task with a valid plan, no slower than FD lama-first",
+        "## Targets: sgkit classic solves every task with a valid plan, no slower than FD "
+        "lama-first",
         "",
         *reports.target(df),
         "",
