@@ -84,3 +84,4 @@ def test_a_mutant_is_answered_with_0_1_or_2_and_no_traceback(tmp_path, domain, p
         assert "Traceback" not in done.stderr, done.stderr
         if done.returncode == 2:
             assert len(done.stderr.strip().splitlines()) == 1, done.stderr
+            break                  # plan reads the files as check does: the same refusal

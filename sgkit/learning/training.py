@@ -40,7 +40,7 @@ import torch
 from torch import nn
 from torch.nn.functional import logsigmoid
 
-from ..options import Parser, output_file, positive_int
+from ..options import Parser, os_error_line, output_file, positive_int
 from ..progress import progress as progress_bar
 from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
@@ -469,8 +469,11 @@ def train_command(argv: list[str]) -> int:
         start = time.perf_counter()
         model = train(examples, config)
         model.save(args.out)
-    except (PDDLError, ValueError, OSError) as error:
+    except (PDDLError, ValueError) as error:
         print(f"sgkit: {error}", file=sys.stderr)
+        return 2
+    except OSError as error:
+        print(f"sgkit: {os_error_line(error)}", file=sys.stderr)
         return 2
     best = min(model.history, key=lambda h: h["val_loss"] if h["val_loss"] is not None
                else h["train_loss"])
