@@ -127,7 +127,7 @@ def test_search_checker_fails_an_invalid_plan_clearly():
     hints = failed(report)
     assert "gbfs: blocks-6" in hints and "parent pointers" in hints["gbfs: blocks-6"]
     case = next(c for c in report.cases if c.name == "gbfs: blocks-6")
-    assert case.got.startswith("invalid: step 0 ")      # the validator's message
+    assert case.got.startswith("invalid: step 1 ")      # the validator's message
     assert not any(name.startswith("ehc") for name in hints)
 
 

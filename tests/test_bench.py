@@ -156,7 +156,7 @@ def test_an_invalid_plan_is_a_failure(tasks):
     wrong = run_one(Run(python("print('(go-to-location robot nowhere place_x sofa_9)')",
                                "liar"), task))
     assert wrong["reason"] == "invalid" and wrong["solved"] is False
-    assert wrong["valid"] is False and "step 0" in wrong["failure"]
+    assert wrong["valid"] is False and "step 1" in wrong["failure"]
     garbage = run_one(Run(python("print('not a plan')", "babbler"), task))
     assert garbage["reason"] == "invalid" and garbage["solved"] is False
 
