@@ -354,14 +354,14 @@ def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
                       f"{mean['plain'] / mean['PLOI']:.1f}x "
                       f"(CPU time: {cpu['plain'] / cpu['PLOI']:.1f}x)"))
     if FD_PLAIN in mean.index:
-        checks.append(("beside the issue: >= 20x faster than plain FD, the thesis's "
+        checks.append(("also: >= 20x faster than plain FD, the thesis's "
                        "baseline", mean[FD_PLAIN] / mean["PLOI"] >= 20,
                        f"{mean[FD_PLAIN] / mean['PLOI']:.1f}x"))
-        checks.append(("beside the issue, FD on both sides: PLOI over FD >= 20x faster "
+        checks.append(("also, FD on both sides: PLOI over FD >= 20x faster "
                        "than plain FD",
                        mean[FD_PLAIN] / mean[FD_PLOI] >= 20,
                        f"{mean[FD_PLAIN] / mean[FD_PLOI]:.1f}x"))
-    return check_table("target (issue 5)", checks), ratios(summary)
+    return check_table("target (PLOI on suite a)", checks), ratios(summary)
 
 
 def findings(rows: pd.DataFrame) -> str:

@@ -485,6 +485,9 @@ RATIOS = (("pyperplan", "sgkit"), ("fd-ff", "sgkit"), ("fd-lama-first", "sgkit")
           ("pyperplan", "sgkit-gbfs"), ("fd-lama-first", "sgkit-lama"))
 
 
+TARGET = "target: no slower than FD, >= 10x pyperplan from 50 blocks"   # a table column
+
+
 def ratio_row(group: str, times: dict[str, float], limits: dict[str, float]) -> dict[str, str]:
     """Times of other planners over sgkit's, per group: above 1x means sgkit is faster."""
     row = {"group": group}
@@ -492,7 +495,7 @@ def ratio_row(group: str, times: dict[str, float], limits: dict[str, float]) -> 
         if slow in times and fast in times:
             row[f"{slow} / {fast}"] = ratio(times[slow], times[fast], limits[slow], limits[fast])
     if group.startswith("blocks") and set(PLANNERS) - {"sgkit-gbfs"} <= times.keys():
-        row["issue 2 target"] = target(group, times, limits["pyperplan"])
+        row[TARGET] = target(group, times, limits["pyperplan"])
     return row
 
 
@@ -630,7 +633,7 @@ def report(runs: list[Run], planners: list[str], limits: dict[str, float], comma
         "## Ratios of median times (above 1x: sgkit is faster)",
         "",
         "`> X` means the other planner timed out, so the true ratio is larger. "
-        "Targets from issue 2: sgkit no slower than Fast Downward on every Blocks size, and "
+        "Targets: sgkit no slower than Fast Downward on every Blocks size, and "
         "at least 10x faster than pyperplan from 50 blocks up (FD here is the faster of its "
         "two configurations).",
         "",

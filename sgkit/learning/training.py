@@ -14,18 +14,23 @@ those of the epoch with the lowest validation loss.
 
 A checkpoint (:meth:`TrainedModel.save`) is a ``torch.save`` of plain data: the config, the
 :class:`~sgkit.learning.graphs.Vocabulary`, the weights and the loss history, so it loads with
-``weights_only=True`` and knows which domain's names it was trained on.
+``weights_only=True`` and knows which domain's names it was trained on. It also stores a
+SHA-256 digest of its weights (:func:`write_checkpoint`): torch reads a file whose tensor
+bytes were damaged without complaint, and a scorer with a few wrong weights still plans,
+just badly, so a damaged checkpoint would otherwise go unnoticed.
 """
 
 from __future__ import annotations
 
 import argparse
 import glob
+import hashlib
 import math
 import random
 import re
 import sys
 import time
+import warnings
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -34,9 +39,10 @@ from typing import Callable, Iterator, Sequence, TypeVar, Union
 import torch
 from torch import nn
 from torch.nn.functional import logsigmoid
-from tqdm import tqdm
 
+from ..options import Parser, os_error_line, output_file, positive_int
 from ..paths import data_dir
+from ..progress import progress as progress_bar
 from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
 from .graphs import (ObjectGraph, Vocabulary, disjoint_union, goal_variables,
@@ -223,10 +229,10 @@ class TrainedModel:
         return {r for r, s in self.relation_scores(domain, problem).items() if s >= cut}
 
     def save(self, path: str | Path) -> None:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        torch.save({"format": CHECKPOINT_FORMAT, "config": asdict(self.config),
-                    "vocabulary": self.vocabulary.to_dict(),
-                    "state_dict": self.network.state_dict(), "history": self.history}, path)
+        write_checkpoint({"format": CHECKPOINT_FORMAT, "config": asdict(self.config),
+                          "vocabulary": self.vocabulary.to_dict(),
+                          "state_dict": self.network.state_dict(), "history": self.history},
+                         path)
 
     @classmethod
     def load(cls, path: str | Path, domain: Domain | None = None) -> "TrainedModel":
@@ -243,21 +249,55 @@ class TrainedModel:
         return model
 
 
+def weights_digest(state_dict: dict[str, torch.Tensor]) -> str:
+    """SHA-256 over every tensor's name, dtype, shape and bytes, in order."""
+    digest = hashlib.sha256()
+    for name, tensor in state_dict.items():
+        digest.update(f"{name}:{tensor.dtype}:{tuple(tensor.shape)}:".encode())
+        digest.update(tensor.detach().cpu().contiguous().numpy().tobytes())
+    return digest.hexdigest()
+
+
+def write_checkpoint(data: dict, path: str | Path) -> None:
+    """``torch.save`` ``data`` (plain data with a ``"state_dict"``) and the digest of its
+    weights, creating the folder. Every sgkit checkpoint is written here, so every one can
+    be checked by :func:`read_checkpoint`; the same data gives the same bytes."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    plain = {key: value for key, value in data.items() if key != "digest"}
+    torch.save({**plain, "digest": weights_digest(plain["state_dict"])}, path)
+
+
 def read_checkpoint(path: str | Path, marker: str, kind: str) -> dict:
     """What a checkpoint file holds, or a one-line ValueError naming the file: missing, not
-    a torch file, or not an sgkit ``kind`` (its ``"format"`` entry is not ``marker``)."""
+    a torch file, not an sgkit ``kind`` (its ``"format"`` entry is not ``marker``), or
+    weights that do not match the digest :func:`write_checkpoint` stored."""
+    data = unpickle_checkpoint(path)
+    found = data.get("format") if isinstance(data, dict) else None
+    if found != marker:
+        raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
+                         + (f"; it is a '{found}' checkpoint)" if found else ")"))
+    if "digest" not in data:
+        raise ValueError(f"{path}: sgkit {kind} without a weights digest (written before "
+                         "sgkit stored one: python scripts/resave_checkpoints.py FILE adds it)")
+    with damaged_checkpoint(path):
+        if weights_digest(data["state_dict"]) != data["digest"]:
+            raise ValueError("its weights do not match their digest")
+    return data
+
+
+def unpickle_checkpoint(path: str | Path) -> object:
+    """``torch.load`` with ``weights_only``: plain data only, never code (a pickle that
+    would run code is refused). torch's warnings about foreign pickles are dropped: the
+    one-line refusal says all there is to say."""
     try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return torch.load(path, map_location="cpu", weights_only=True)
     except FileNotFoundError:
         raise ValueError(f"{path}: no such checkpoint file") from None
     except Exception as error:     # any unpickling failure means: not a checkpoint
         raise ValueError(f"{path}: not an sgkit checkpoint "
                          f"(torch.load failed with {type(error).__name__})") from None
-    found = data.get("format") if isinstance(data, dict) else None
-    if found != marker:
-        raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
-                         + (f"; it is a '{found}' checkpoint)" if found else ")"))
-    return data
 
 
 @contextmanager
@@ -302,7 +342,7 @@ def train(examples: Sequence[Example], config: TrainConfig = TrainConfig(),
     The vocabulary comes from the first example's domain; every other domain must fit it.
     Goal variables become nodes (:mod:`.graphs`) when some training goal has them.
     Without a validation split (too few examples), early stopping watches the training loss.
-    ``progress`` shows a tqdm bar with one tick per epoch.
+    ``progress`` shows a bar with one tick per epoch (:mod:`sgkit.progress`).
     """
     if not examples:
         raise ValueError("train needs at least one labelled problem")
@@ -333,10 +373,10 @@ def fit(network: nn.Module, training: list[Item], validation: list[Item],
     optimizer = torch.optim.Adam(network.parameters(), lr=config.lr)
     shuffle = torch.Generator().manual_seed(config.seed)
     history: list[dict] = []
-    best_loss, best_state, stale = math.inf, None, 0
-    epochs = tqdm(range(1, config.epochs + 1), desc=description, unit="epoch",
-                  disable=not progress)
-    for epoch in epochs:
+    best_loss, best_state, best_epoch, stale = math.inf, None, 0, 0
+    bar = progress_bar(total=config.epochs, desc=description, unit="epoch",
+                       disable=not progress)
+    for epoch in range(1, config.epochs + 1):
         network.train()
         order = torch.randperm(len(training), generator=shuffle).tolist()
         losses = []
@@ -353,15 +393,20 @@ def fit(network: nn.Module, training: list[Item], validation: list[Item],
             val_loss = loss(network, held_out).item() if held_out is not None else None
         history.append({"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss})
         watched = train_loss if val_loss is None else val_loss
-        epochs.set_postfix(loss=f"{train_loss:.4f}",
-                           val=f"{val_loss:.4f}" if val_loss is not None else "-")
+        bar.set_postfix(loss=f"{train_loss:.4f}", refresh=False,
+                        val=f"{val_loss:.4f}" if val_loss is not None else "-")
+        bar.update()
         if watched < best_loss - 1e-6:
-            best_loss, stale = watched, 0
+            best_loss, best_epoch, stale = watched, epoch, 0
             best_state = {k: v.clone() for k, v in network.state_dict().items()}
         else:
             stale += 1
-            if stale >= config.patience:
+            if stale >= config.patience:      # end the bar at 100% of what ran, and say why
+                bar.total = epoch
+                bar.set_postfix_str(f"stopped early: no better loss in {config.patience} "
+                                    f"epochs; kept epoch {best_epoch}", refresh=False)
                 break
+    bar.close()
     network.load_state_dict(best_state)
     return history
 
@@ -387,16 +432,16 @@ def problem_paths(spec: str, domain_file: str | Path) -> list[Path]:
 
 
 def _train_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="sgkit train", description="Train an object scorer (PLOI's GNN or the GAT).")
     parser.add_argument("--domain", required=True, help="domain PDDL file")
     parser.add_argument("--problems", required=True, help="folder of problem files, or a glob")
     parser.add_argument("--labels", default="plan", choices=LABELS)
     parser.add_argument("--model", default="gnn", choices=sorted(MODELS))
     parser.add_argument("--spatial", action="store_true", help="pile/height attributes (Blocks)")
-    parser.add_argument("--epochs", type=int, default=TrainConfig.epochs)
+    parser.add_argument("--epochs", type=positive_int, default=TrainConfig.epochs)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", required=True, help="checkpoint file to write")
+    parser.add_argument("--out", required=True, type=output_file, help="checkpoint file to write")
     return parser
 
 
@@ -416,7 +461,7 @@ def train_command(argv: list[str]) -> int:
             raise ValueError(f"no problem files match {args.problems}")
         start = time.perf_counter()
         examples = []
-        for path in tqdm(paths, desc=f"{args.labels} labels", unit="problem"):
+        for path in progress_bar(paths, desc=f"{args.labels} labels", unit="problem"):
             domain, problem = load(args.domain, path)
             examples.append((domain, problem, set(labeler(domain, problem))))
         label_time = time.perf_counter() - start
@@ -425,14 +470,19 @@ def train_command(argv: list[str]) -> int:
         start = time.perf_counter()
         model = train(examples, config)
         model.save(args.out)
-    except (PDDLError, ValueError, OSError) as error:
+    except (PDDLError, ValueError) as error:
         print(f"sgkit: {error}", file=sys.stderr)
+        return 2
+    except OSError as error:
+        print(f"sgkit: {os_error_line(error)}", file=sys.stderr)
         return 2
     best = min(model.history, key=lambda h: h["val_loss"] if h["val_loss"] is not None
                else h["train_loss"])
+    stopped = (f", stopped early: no better loss in {config.patience} epochs"
+               if len(model.history) < config.epochs else "")
     print(f"labelled {len(examples)} problems in {label_time:.1f} s; trained {args.model} for "
-          f"{len(model.history)} epochs in {time.perf_counter() - start:.1f} s "
-          f"(best epoch {best['epoch']}); wrote {args.out}")
+          f"{len(model.history)} of {config.epochs} epochs in {time.perf_counter() - start:.1f} s "
+          f"(best epoch {best['epoch']}{stopped}); wrote {args.out}")
     return 0
 
 
