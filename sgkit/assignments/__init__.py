@@ -19,6 +19,9 @@ model answers; the tests fill them into the notebooks and check that they pass.
 """
 
 from .heuristic_check import check_h_add
+from .pddl_check import check_pddl_model
+from .ploi_check import check_incremental, check_sufficient
+from .problems import MissingData, instructor
 from .learning_check import check_message_passing, check_ploi_loss
 from .report import Case, Report
 from .search_check import check_search

@@ -1,9 +1,11 @@
 """Grading assignment 1: a student's h_add against sgkit's (thesis 2.3, HSP).
 
-``check_h_add(h_add)`` calls the student's ``h_add(task, state)`` on states of held-out
-problems (:mod:`.problems`) and compares every value with
-:class:`sgkit.heuristics.relaxation.HAdd`. h_add has one right answer per state, the least
-fixed point of its cost equations, so the comparison is exact up to rounding.
+``check_h_add(h_add)`` calls the student's ``h_add(task, state)`` on states of practice
+problems, or of the instructor's held-out ones (``check_h_add(h_add, **instructor("h_add"))``,
+:mod:`.problems`), and compares every value with :class:`sgkit.heuristics.relaxation.HAdd`.
+h_add has one right answer per state, the least fixed point of its cost equations, so the
+comparison is exact up to rounding. While the student's function runs, every function of
+:mod:`sgkit.heuristics` refuses to run (:mod:`.guard`): ``HAdd(task)(state)`` is no answer.
 
 When a value is wrong, the hint names the likely mistake by recognising the wrong answer:
 the same states are scored with h_max, with h_FF and with h_add ignoring action costs, and a
@@ -20,7 +22,8 @@ from typing import Callable, Sequence
 from ..grounding.task import Operator, State, Task
 from ..heuristics.relaxation import HAdd, HFF, HMax
 from ..search import greedy_best_first
-from .problems import SEED, heuristic_problems, sample_states
+from .guard import forbidden_functions
+from .problems import PRACTICE_SEED, heuristic_problems, sample_states
 from .report import Report, attempt
 
 StudentHeuristic = Callable[[Task, State], float]
@@ -76,7 +79,8 @@ def _hint(task: Task, states: list[State], got: list[float], expected: list[floa
 def _check_states(report: Report, name: str, student: StudentHeuristic, task: Task,
                   states: list[State]) -> None:
     expected = [HAdd(task)(s) for s in states]
-    got, error = attempt(lambda: [float(student(task, s)) for s in states])
+    got, error = attempt(lambda: [float(student(task, s)) for s in states],
+                         forbidden_functions("sgkit.heuristics"))
     if error:
         report.add(name, _values(expected), error, False,
                    "your function raised: run the notebook's small checks first")
@@ -87,13 +91,15 @@ def _check_states(report: Report, name: str, student: StudentHeuristic, task: Ta
                    _hint(task, states, got, expected))
 
 
-def check_h_add(h_add: StudentHeuristic) -> Report:
-    """Grade ``h_add(task, state) -> float`` on held-out problems; print or display the report."""
+def check_h_add(h_add: StudentHeuristic, seed: int = PRACTICE_SEED,
+                pddlgym: Sequence[Sequence[str]] = ()) -> Report:
+    """Grade ``h_add(task, state) -> float`` on the problems of ``seed`` and the named
+    PDDLGym problems (``[("gripper", "prob03.pddl")]``); display the report."""
     report = Report("h_add (assignment 1)")
-    rng = random.Random(SEED)
+    rng = random.Random(seed)
     tiny = unreachable_task()
     _check_states(report, "unreachable goal", h_add, tiny, [tiny.init])
-    for index, problem in enumerate(heuristic_problems()):
+    for index, problem in enumerate(heuristic_problems(seed, pddlgym)):
         task = problem.task
         states = sample_states(task, STATES, 12, rng)
         if index == 0:                  # one goal state, reached by sgkit's planner

@@ -17,8 +17,11 @@ large logits (where ``log(sigmoid(z))`` underflows to ``-inf``), the scalar shap
 gradient. A wrong value is matched against the usual mistakes (no weights, a sum instead of
 a mean, the weights swapped) to give a hint.
 
-The random graphs and tensors come from the checker's own seeded generators, so grading
-changes nothing in the student's random state.
+The random graphs and tensors come from the checker's own generators, seeded with the
+practice seed or the instructor's (:mod:`.problems`), so grading changes nothing in the
+student's random state. While the student's code runs, sgkit's own versions refuse to run
+(:mod:`.guard`): every function of :mod:`sgkit.learning.models` but ``mlp`` (which the given
+constructor uses) for the layer, :mod:`sgkit.learning.training` for the loss.
 """
 
 from __future__ import annotations
@@ -34,7 +37,8 @@ from ..domains.blocks import blocks_domain, generate
 from ..learning.graphs import ObjectGraph, Vocabulary, object_graph
 from ..learning.models import PLOIGNN, arcs, mean_incoming, sum_incoming
 from ..learning.training import weighted_bce
-from .problems import SEED
+from .guard import forbidden_functions
+from .problems import PRACTICE_SEED
 from .report import Report, attempt
 
 NODE_FEATURES, EDGE_FEATURES, HIDDEN = 5, 3, 16
@@ -42,6 +46,11 @@ TOLERANCE = 1e-5
 LayerClass = Callable[[int], nn.Module]
 Loss = Callable[[torch.Tensor, torch.Tensor, float], torch.Tensor]
 Aggregate = Callable[[torch.Tensor, torch.Tensor, int], torch.Tensor]
+
+
+def sgkit_layers() -> tuple:
+    """What a student's layer may not call: sgkit's message passing (``mlp`` is allowed)."""
+    return forbidden_functions("sgkit.learning.models", "sgkit.learning.layers", allow=("mlp",))
 
 
 # --- shared: comparing tensors -----------------------------------------------------------------
@@ -107,9 +116,10 @@ def encoded(network: PLOIGNN, graph: ObjectGraph) -> tuple[torch.Tensor, ...]:
             senders, receivers)
 
 
-def network_with(layer: nn.Module, network: PLOIGNN, graph: ObjectGraph) -> torch.Tensor:
-    """``PLOIGNN.forward`` with the student's layer doing the message passing."""
-    v, e, senders, receivers = encoded(network, graph)
+def network_with(layer: nn.Module, network: PLOIGNN,
+                 inputs: tuple[torch.Tensor, ...]) -> torch.Tensor:
+    """``PLOIGNN.forward`` on :func:`encoded` inputs, the student's layer passing messages."""
+    v, e, senders, receivers = inputs
     for _ in range(network.steps):
         v, e = layer(v, e, senders, receivers)
     return network.decode(v).squeeze(1)
@@ -142,7 +152,7 @@ def _check_step(report: Report, layer_class: LayerClass, graph: ObjectGraph, see
     network = reference_network(graph, seed)
     inputs = encoded(network, graph)
     v_ref, e_ref = reference_step(network, *inputs)
-    out, error = attempt(lambda: student_layer(layer_class, network)(*inputs))
+    out, error = attempt(lambda: student_layer(layer_class, network)(*inputs), sgkit_layers())
     shapes = f"v {list(v_ref.shape)}, e {list(e_ref.shape)}"
     if error is None and not (isinstance(out, tuple) and len(out) == 2):
         error = f"returned a {type(out).__name__}, not the pair (v, e)"
@@ -172,8 +182,10 @@ def _check_network(report: Report, name: str, layer_class: LayerClass, graph: Ob
     """The whole network with the student's layer: logits (and gradients) as PLOIGNN's."""
     network = reference_network(graph, seed)
     expected = network(graph)
-    layer, error = attempt(lambda: student_layer(layer_class, network))
-    got, error = (None, error) if error else attempt(lambda: network_with(layer, network, graph))
+    layer, error = attempt(lambda: student_layer(layer_class, network), sgkit_layers())
+    inputs = encoded(network, graph)
+    got, error = (None, error) if error else attempt(
+        lambda: network_with(layer, network, inputs), sgkit_layers())
     if error:
         report.add(name, "same logits as PLOIGNN", error, False, "run the one-step cases first")
         return
@@ -203,17 +215,17 @@ def _check_gradients(report: Report, network: PLOIGNN, layer: nn.Module,
                "the forward pass is right but gradients differ: avoid in-place edits of inputs")
 
 
-def check_message_passing(layer_class: LayerClass) -> Report:
+def check_message_passing(layer_class: LayerClass, seed: int = PRACTICE_SEED) -> Report:
     """Grade a message-passing layer class against PLOI's graph network."""
     report = Report("message-passing layer (assignment 3)")
-    generator = torch.Generator().manual_seed(SEED)
-    _check_step(report, layer_class, random_graph(9, 14, generator, isolated=2), SEED, 2)
+    generator = torch.Generator().manual_seed(seed)
+    _check_step(report, layer_class, random_graph(9, 14, generator, isolated=2), seed, 2)
     for index in range(2):
         graph = random_graph(12 + 5 * index, 30 + 10 * index, generator, isolated=1)
         _check_network(report, f"PLOIGNN, 3 steps: random graph {index + 1}", layer_class,
-                       graph, SEED + index, gradients=index == 1)
-    blocks = object_graph(blocks_domain(), generate(7, 5, seed=SEED))
-    _check_network(report, "PLOIGNN, 3 steps: a Blocks object graph", layer_class, blocks, SEED)
+                       graph, seed + index, gradients=index == 1)
+    blocks = object_graph(blocks_domain(), generate(7, 5, seed=seed))
+    _check_network(report, "PLOIGNN, 3 steps: a Blocks object graph", layer_class, blocks, seed)
     return report
 
 
@@ -245,7 +257,7 @@ def _check_value(report: Report, name: str, loss: Loss, logits: torch.Tensor,
                  targets: torch.Tensor, weight: float, hint: str | None = None) -> None:
     expected = weighted_bce(logits, targets, weight)
     shown = f"{expected.item():.6g}"
-    got, error = attempt(lambda: loss(logits, targets, weight))
+    got, error = attempt(lambda: loss(logits, targets, weight), sgkit_losses())
     if error:
         report.add(name, shown, error, False, "your loss raised")
         return
@@ -260,10 +272,15 @@ def _check_value(report: Report, name: str, loss: Loss, logits: torch.Tensor,
                    "return a 0-dimensional tensor, the mean over objects (not a float)")
 
 
-def check_ploi_loss(loss: Loss) -> Report:
+def sgkit_losses() -> tuple:
+    """What a student's loss may not call: sgkit's training code, weighted_bce included."""
+    return forbidden_functions("sgkit.learning.training")
+
+
+def check_ploi_loss(loss: Loss, seed: int = PRACTICE_SEED) -> Report:
     """Grade ``loss(logits, targets, positive_weight)`` against sgkit's weighted_bce."""
     report = Report("PLOI's weighted binary cross-entropy (assignment 3)")
-    generator = torch.Generator().manual_seed(SEED)
+    generator = torch.Generator().manual_seed(seed)
     logits = torch.randn(20, generator=generator) * 3
     targets = (torch.rand(20, generator=generator) < 0.3).float()
     _check_value(report, "20 objects, lambda 0.7", loss, logits, targets, 0.7)
@@ -274,7 +291,7 @@ def check_ploi_loss(loss: Loss) -> Report:
                  0.7, "log(sigmoid(z)) underflows to -inf: use torch.nn.functional.logsigmoid, "
                       "and log(1 - sigmoid(z)) = logsigmoid(-z)")
     leaf = logits.clone().requires_grad_()
-    got, error = attempt(lambda: loss(leaf, targets, 0.7))
+    got, error = attempt(lambda: loss(leaf, targets, 0.7), sgkit_losses())
     if error is None:
         got, error = attempt(lambda: torch.autograd.grad(got, leaf)[0])
     expected = torch.autograd.grad(weighted_bce(leaf, targets, 0.7), leaf)[0]

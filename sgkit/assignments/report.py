@@ -5,6 +5,11 @@ own implementation gives (``expected``), what the student's gives (``got``), whe
 agree, and a hint for the most likely mistake. A :class:`Report` prints them as a table,
 in the notebook (HTML) and as plain text, and ``report.passed`` is the overall verdict.
 
+For a course, :meth:`Report.grade` turns the cases into points, partial credit per case
+(``points`` times the share of cases passed), writes the report as JSON beside the notebook
+(``<key>.grade.json``, what an autograder such as Gradescope reads) and returns the points:
+the last value of an nbgrader test cell, which nbgrader takes as that cell's partial grade.
+
 A student's code that raises is not a crash of the checker but a failed case: :func:`attempt`
 turns the exception into a one-line message for the ``got`` column, so the other cases
 still run and the student sees all problems at once.
@@ -13,8 +18,17 @@ still run and the student sees all problems at once.
 from __future__ import annotations
 
 import html
-from dataclasses import dataclass, field
-from typing import Any, Callable
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from types import FunctionType
+from typing import Any, Callable, Sequence
+
+from IPython.display import display
+
+from .guard import ForbiddenCall, forbid
+
+REFUSED = "refused:"            # how a case that called sgkit's own implementation begins
 
 
 @dataclass
@@ -37,6 +51,9 @@ class Report:
 
     def add(self, name: str, expected: str, got: str, passed: bool, hint: str = "") -> None:
         """Record a case; a hint is only kept for a failure."""
+        if got.startswith(REFUSED):
+            hint = ("sgkit's own implementation is blocked while your code is graded: "
+                    "write the function yourself")
         self.cases.append(Case(name, expected, got, passed, "" if passed else hint))
 
     @property
@@ -46,6 +63,24 @@ class Report:
     @property
     def failed(self) -> list[Case]:
         return [case for case in self.cases if not case.passed]
+
+    def score(self, points: float) -> float:
+        """Partial credit: ``points`` times the share of cases passed (0 without cases)."""
+        if not self.cases:
+            return 0.0
+        return round(points * (len(self.cases) - len(self.failed)) / len(self.cases), 2)
+
+    def to_json(self, points: float) -> str:
+        """The verdict, the score out of ``points`` and every case, for an autograder."""
+        return json.dumps({"title": self.title, "passed": self.passed,
+                           "score": self.score(points), "max_score": points,
+                           "cases": [asdict(case) for case in self.cases]}, indent=1)
+
+    def grade(self, points: float, key: str, folder: str | Path = ".") -> float:
+        """Show the table, write ``<key>.grade.json`` in ``folder`` and return the score."""
+        display(self)                       # the HTML table in a notebook, text elsewhere
+        Path(folder, f"{key}.grade.json").write_text(self.to_json(points) + "\n")
+        return self.score(points)
 
     def summary(self) -> str:
         verdict = "PASSED" if self.passed else "FAILED"
@@ -91,9 +126,21 @@ def one_line(error: BaseException) -> str:
     return type(error).__name__ + (f": {message[0]}" if message else "")
 
 
-def attempt(call: Callable[[], Any]) -> tuple[Any, str | None]:
-    """Run a student's code: (its result, None), or (None, the exception in one line)."""
-    try:
-        return call(), None
-    except Exception as error:          # any mistake in student code is that case's failure
-        return None, one_line(error)
+def attempt(call: Callable[[], Any],
+            forbidden: Sequence[FunctionType] = ()) -> tuple[Any, str | None]:
+    """Run a student's code: (its result, None), or (None, the exception in one line).
+
+    While it runs, the ``forbidden`` functions (sgkit's own version of the graded one,
+    :mod:`.guard`) refuse to run; a call to one fails the case even if the student's code
+    caught the refusal.
+    """
+    with forbid(forbidden) as trips:
+        try:
+            outcome = call(), None
+        except ForbiddenCall:
+            outcome = None, None
+        except Exception as error:      # any mistake in student code is that case's failure
+            outcome = None, one_line(error)
+    if trips:
+        return None, f"{REFUSED} it calls {trips[0]}"
+    return outcome

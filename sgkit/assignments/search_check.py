@@ -1,8 +1,8 @@
 """Grading assignment 2: a student's greedy best-first search and enforced hill-climbing.
 
 ``check_search(gbfs, ehc)`` runs both of the student's functions, ``search(task, h)`` returning
-a list of operators (or ``None`` for "no plan"), with h_FF on held-out problems
-(:mod:`.problems`). A case passes when
+a list of operators (or ``None`` for "no plan"), with h_FF on practice problems or the
+instructor's held-out ones (:mod:`.problems`). A case passes when
 
 * the plan is **valid**: :func:`sgkit.validate.validate_plan` replays it on the lifted PDDL,
   without sgkit's grounding, and its message says which step breaks and why;
@@ -11,15 +11,19 @@ a list of operators (or ``None`` for "no plan"), with h_FF on held-out problems
   expanded, plus ``SLACK``. Tie-breaking and where the goal test sits change the count a
   little; a search that forgets visited states, or orders its frontier by g, changes it a lot.
 
-Expansions are counted by the task itself: the student's search gets a :class:`CountingTask`
-whose ``successors`` and ``applicable`` count the states they are asked about, so nothing
-depends on the student's own bookkeeping. sgkit's EHC is run *without* helpful actions, the
-plain algorithm of the assignment (a student who adds FF's helpful actions only expands fewer).
+Expansions are counted on the operators themselves: the student's search gets a
+:class:`CountingTask` whose every operator counts the states its ``applicable`` and
+``apply`` are asked about (and so do the task's ``applicable`` and ``successors``), so a
+search that loops over ``task.operators`` is counted like one that asks for successors,
+and nothing depends on the student's own bookkeeping. sgkit's EHC is run *without* helpful
+actions, the plain algorithm of the assignment (a student who adds FF's helpful actions only
+expands fewer). While the student's search runs, sgkit's own searches refuse to run
+(:mod:`.guard`; ``extract_plan`` stays allowed, the notebook offers it).
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, fields, replace
 from typing import Callable, Iterator, Sequence
 
 from ..domains.blocks import blocks_domain, generate
@@ -29,7 +33,8 @@ from ..heuristics.relaxation import HFF
 from ..pddl import And, Atom
 from ..search import PlanResult, enforced_hill_climbing, greedy_best_first
 from ..validate import validate_plan
-from .problems import HeldOut, search_problems
+from .guard import forbidden_functions
+from .problems import PRACTICE_SEED, HeldOut, search_problems
 from .report import Report, attempt
 
 StudentSearch = Callable[[Task, Heuristic], "Sequence[Operator] | None"]
@@ -46,36 +51,67 @@ class ExpansionLimit(BaseException):
     """
 
 
-class CountingTask:
-    """A task that counts expansions: the states whose successors a search asks for.
+class ExpansionCounter:
+    """Counts expansions: the distinct states, in a row, that operators are tried on.
 
-    Everything else (``init``, ``goal``, ``is_goal``, ``operators``...) is the task's own.
-    Asking ``applicable`` and then ``successors`` of the same state counts once.
+    Trying every operator on one state, then applying some, counts once; the next state
+    asked about counts again.
     """
 
-    def __init__(self, task: Task, limit: int) -> None:
-        self._task = task
-        self._limit = limit
-        self._last: State | None = None
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
         self.expanded = 0
+        self._last: State | None = None
 
-    def __getattr__(self, name: str):
-        return getattr(self._task, name)
-
-    def _count(self, state: State) -> None:
+    def count(self, state: State) -> None:
         if state != self._last:
             self._last = state
             self.expanded += 1
-            if self.expanded > self._limit:
-                raise ExpansionLimit(f"stopped after {self._limit} expansions")
+            if self.expanded > self.limit:
+                raise ExpansionLimit(f"stopped after {self.limit} expansions")
+
+
+@dataclass(eq=False, slots=True)
+class CountedOperator(Operator):
+    """An operator that reports every state it is tested on or applied to."""
+
+    counter: ExpansionCounter | None = None
+
+    def applicable(self, state: State) -> bool:
+        self.counter.count(state)
+        return Operator.applicable(self, state)
+
+    def apply(self, state: State) -> State:
+        self.counter.count(state)
+        return Operator.apply(self, state)
+
+
+@dataclass(eq=False)
+class CountingTask(Task):
+    """The task, its operators counting expansions (:class:`CountedOperator`); ``expanded``
+    is the count. Build one with :meth:`wrap`."""
+
+    counter: ExpansionCounter | None = None
+
+    @classmethod
+    def wrap(cls, task: Task, limit: int) -> CountingTask:
+        counter = ExpansionCounter(limit)
+        operators = [CountedOperator(**_fields(op, Operator), counter=counter)
+                     for op in task.operators]
+        return cls(**{**_fields(task, Task), "operators": operators}, counter=counter)
+
+    @property
+    def expanded(self) -> int:
+        return self.counter.expanded
 
     def applicable(self, state: State) -> Iterator[Operator]:
-        self._count(state)
-        return self._task.applicable(state)
+        self.counter.count(state)
+        return Task.applicable(self, state)
 
-    def successors(self, state: State) -> Iterator[tuple[Operator, State]]:
-        self._count(state)
-        return self._task.successors(state)
+
+def _fields(value: object, kind: type) -> dict:
+    """A dataclass instance's fields of ``kind`` by name, to copy it into a subclass."""
+    return {f.name: getattr(value, f.name) for f in fields(kind)}
 
 
 class WithoutHelpfulActions(Heuristic):
@@ -128,9 +164,9 @@ def _run(search: StudentSearch, task: Task, reference: PlanResult
          ) -> tuple[object, str | None, int]:
     """The student's result, the error (if any) and the expansions counted."""
     limit = RUNAWAY * reference.expanded + 2000
-    counting = CountingTask(task, limit)
+    counting = CountingTask.wrap(task, limit)
     try:
-        result, error = attempt(lambda: search(counting, HFF(task)))
+        result, error = attempt(lambda: search(counting, HFF(task)), sgkit_searches())
     except ExpansionLimit as stop:
         result, error = None, f"{stop} (sgkit needed {reference.expanded})"
     return result, error, counting.expanded
@@ -185,11 +221,18 @@ def special_problems() -> list[HeldOut]:
             HeldOut("blocks-3 unsolvable", blocks_domain(), cycle)]
 
 
+def sgkit_searches() -> tuple:
+    """What a student's search may not call: sgkit's searches (``extract_plan`` is allowed)."""
+    return forbidden_functions("sgkit.search", allow=("extract_plan",))
+
+
 def check_search(greedy_best_first_fn: StudentSearch,
-                 enforced_hill_climbing_fn: StudentSearch) -> Report:
-    """Grade ``gbfs(task, h)`` and ``ehc(task, h)`` (plans or None) on held-out problems."""
+                 enforced_hill_climbing_fn: StudentSearch, seed: int = PRACTICE_SEED,
+                 pddlgym: Sequence[Sequence[str]] = ()) -> Report:
+    """Grade ``gbfs(task, h)`` and ``ehc(task, h)`` (plans or None) on the problems of
+    ``seed``, the named PDDLGym problems and two edge cases."""
     report = Report("greedy best-first search and enforced hill-climbing (assignment 2)")
-    for problem in search_problems() + special_problems():
+    for problem in search_problems(seed, pddlgym) + special_problems():
         task = problem.task
         _judge(report, "gbfs", greedy_best_first_fn, problem,
                greedy_best_first(task, HFF(task)))
