@@ -20,6 +20,7 @@ dependencies:
       - pytest
       - pytest-timeout
       - nbclient
+      - nbgrader==0.9.6
       - ipykernel
       - nbformat
       - playwright
