@@ -23,6 +23,7 @@ from sgkit.scenegraph import SceneGraph
 from sgkit.scenegraph.pddl import AGENT_AT, HELD
 from sgkit.search import search
 from sgkit.validate import validate_plan
+from sgkit.heuristics.relaxation import HFF, HMax
 from sgkit.widgets import ImportanceExplorer, PlanExplorer, SearchExplorer
 from sgkit.widgets.background import StoppableBudget
 from sgkit.widgets.problems import (HOUSE, SGPLAN, ProblemPicker, house_state_scene,
@@ -129,6 +130,21 @@ def test_plan_explorer_walks_a_blocks_plan_step_by_step():
     explorer.slider.value = 0
     assert "initial state" in explorer.step_text.value
     assert explorer.added.value == "<b>added</b>: none"
+
+
+def test_plan_explorer_tabulates_heuristic_values_along_the_plan():
+    explorer = PlanExplorer(blocks=4, seed=1, strategy="astar", heuristic="max",
+                            heuristics=("max", "ff"))
+    explorer.run(wait=True)
+    task, states = explorer.task, explorer.states
+    assert explorer.h_values["max"] == [HMax(task)(s) for s in states]
+    assert explorer.h_values["ff"] == [HFF(task)(s) for s in states]
+    assert explorer.h_values["max"][-1] == 0 and explorer.h_values["max"][0] <= 8
+    explorer.slider.value = 3
+    row = explorer.h_text.value.split("<th style='text-align:left'>h_ff</th>")[1].split("</tr>")[0]
+    assert f"<b>[{explorer.h_values['ff'][3]:g}]</b>" in row         # state 3 is marked
+    assert "<b>[5]</b>" in explorer.h_text.value                     # 8 - 3 steps left
+    assert PlanExplorer().h_text.value == ""                         # off unless asked for
 
 
 def test_strategies_without_a_heuristic_grey_it_out():

@@ -7,7 +7,9 @@ strategy and a heuristic (thesis 2.3), optionally object-importance guidance (PL
 that a progress bar moves and Stop works. Then a slider walks the plan: each step shows the
 action, the facts it added and deleted, and the state it leads to, as block towers or as
 the scene graph (:func:`sgkit.viz.draw_scene_graph`, the nodes the action names ringed),
-with the search's statistics beside it.
+with the search's statistics beside it. With ``heuristics=("add", "ff")`` it also tabulates
+those heuristics' values along the plan, the current step marked, next to the steps the plan
+still takes: where an estimate is exact, where it overestimates, where it stalls.
 
 Guided planning runs several searches inside :func:`sgkit.learning.planners.guided_plan`,
 which takes a time limit but no budget of ours: it cannot be stopped half-way, so Stop is
@@ -61,8 +63,10 @@ class PlanExplorer:
 
     def __init__(self, kind: str = BLOCKS, blocks: int = 5, seed: int = 0,
                  strategy: str = DEFAULT_SEARCH, heuristic: str = DEFAULT_HEURISTIC,
-                 time_limit: float = 30.0) -> None:
+                 time_limit: float = 30.0, heuristics: tuple[str, ...] = ()) -> None:
         self.picker = ProblemPicker(kind, blocks, seed)
+        self.heuristics = tuple(heuristics)
+        self.h_values: dict[str, list[float]] = {}
         self.strategy = w.Dropdown(options=list(SEARCHES), value=strategy, description="search")
         self.heuristic = w.Dropdown(options=HEURISTICS, value=heuristic, description="heuristic")
         self.guidance = w.Dropdown(options=(NO_GUIDANCE, *GUIDANCE), value=NO_GUIDANCE,
@@ -81,6 +85,7 @@ class PlanExplorer:
         self.play = w.Play(interval=900, min=0, max=0, disabled=True)
         w.jslink((self.play, "value"), (self.slider, "value"))
         self.step_text = w.HTML()
+        self.h_text = w.HTML()
         self.added = w.HTML()
         self.deleted = w.HTML()
         self.towers = w.HTML()
@@ -109,7 +114,7 @@ class PlanExplorer:
         settings = w.VBox([w.HBox([self.strategy, self.heuristic]),
                            w.HBox([self.guidance, self.model_path]), self.time_limit])
         controls = w.HBox([self.run_button, self.stop_button, self.progress, self.status])
-        step = w.VBox([w.HBox([self.play, self.slider]), self.step_text, self.added,
+        step = w.VBox([w.HBox([self.play, self.slider]), self.step_text, self.h_text, self.added,
                        self.deleted, self.towers, self.picture])
         return w.VBox([self.picker.box, settings, controls,
                        w.HBox([step, self.stats], layout=w.Layout(align_items="flex-start"))])
@@ -217,6 +222,8 @@ class PlanExplorer:
         self.states = [task.init]
         for op in steps:
             self.states.append(op.apply(self.states[-1]))
+        self.h_values = {name: [make_heuristic(name, task)(state) for state in self.states]
+                         for name in self.heuristics}
         self.stats.value = stats_table(result)
         if result.solved:
             self.status.value = (f"solved {html.escape(chosen.title)}: a plan of "
@@ -251,6 +258,7 @@ class PlanExplorer:
             deleted = self.task.describe(before - state)
         self.added.value = fact_list("added", added)
         self.deleted.value = fact_list("deleted", deleted)
+        self.h_text.value = heuristic_table(self.h_values, k) if self.h_values else ""
         if self.chosen.kind == BLOCKS:
             self.towers.value = f"<pre>{html.escape(towers_text(facts))}</pre>"
             self.picture.outputs = ()
@@ -285,6 +293,23 @@ def operators_named(task: Task, actions: list[str]) -> list[Operator]:
     if missing:
         raise ValueError(f"the plan's step {missing[0]} is no operator of the full task")
     return [by_name[name] for name in actions]
+
+
+def heuristic_table(values: dict[str, list[float]], k: int) -> str:
+    """Each heuristic's value in every state along the plan, and the steps the plan still
+    takes from there (h* itself where the plan is optimal); state ``k`` in bold."""
+    steps = len(next(iter(values.values()))) - 1
+    rows = {f"h_{name}": row for name, row in values.items()}
+    rows["steps left"] = [float(steps - i) for i in range(steps + 1)]
+
+    def cell(i: int, value: float) -> str:
+        text = f"{value:g}"
+        return f"<td><b>[{text}]</b></td>" if i == k else f"<td>{text}</td>"
+    head = "".join(f"<th>{i}</th>" for i in range(steps + 1))
+    body = "".join(f"<tr><th style='text-align:left'>{html.escape(name)}</th>"
+                   + "".join(cell(i, v) for i, v in enumerate(row)) + "</tr>"
+                   for name, row in rows.items())
+    return f"<table><tr><th>state</th>{head}</tr>{body}</table>"
 
 
 def fact_list(heading: str, facts: list[str]) -> str:
