@@ -24,7 +24,7 @@ from sgkit.scenegraph.pddl import AGENT_AT, HELD
 from sgkit.search import search
 from sgkit.validate import validate_plan
 from sgkit.heuristics.relaxation import HFF, HMax
-from sgkit.widgets import ImportanceExplorer, PlanExplorer, SearchExplorer
+from sgkit.widgets import GammaExplorer, ImportanceExplorer, PlanExplorer, SearchExplorer
 from sgkit.widgets.background import StoppableBudget
 from sgkit.widgets.problems import (HOUSE, SGPLAN, ProblemPicker, house_state_scene,
                                     sgplan_scenes)
@@ -343,3 +343,23 @@ def test_importance_explorer_forgets_scores_of_another_problem():
     explorer.guidance.value = "gat"
     explorer.score()
     assert "need a trained model" in explorer.kept_text.value and explorer.chosen is None
+
+
+# --- GammaExplorer --------------------------------------------------------------------------
+
+def test_gamma_explorer_lists_plois_attempts_for_the_chosen_gamma():
+    from sgkit.learning.planners import incremental, threshold_sets
+    problem = generate(12, 4, seed=3)
+    scores = {o.name: (i % 7) / 7 for i, o in enumerate(problem.objects)}
+    explorer = GammaExplorer(blocks_domain(), problem, scores, gamma=0.9)
+    slow = explorer.result
+    schedule = [t for t, _ in threshold_sets(scores, 0.9, [o.name for o in problem.objects])]
+    assert [t for t, _, _ in slow.attempts] == schedule[:len(slow.attempts)]
+    assert slow.solved and slow.attempts[-1][2] == "valid plan"
+    assert all(outcome != "valid plan" for _, _, outcome in slow.attempts[:-1])
+    assert [n for _, n, _ in slow.attempts] == sorted(n for _, n, _ in slow.attempts)
+    assert f"after {len(slow.attempts)} attempts" in explorer.summary.value
+    assert explorer.table.value.count("<tr>") == len(slow.attempts) + 1
+    explorer.gamma.value = 0.3                          # moving the slider replans
+    assert explorer.result.attempts == incremental(blocks_domain(), problem, scores, 0.3).attempts
+    assert len(explorer.result.attempts) < len(slow.attempts)

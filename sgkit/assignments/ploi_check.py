@@ -28,7 +28,7 @@ from typing import Callable, Sequence
 
 from ..domains.blocks import blocks_domain, generate
 from ..learning.labels import solves_with
-from ..learning.planners import incremental, threshold_sets
+from ..learning.planners import incremental
 from ..pddl import Domain, Problem
 from ..pddl.model import goal_objects
 from ..validate import validate_plan
@@ -60,18 +60,11 @@ def blocks_cases(seed: int) -> list[tuple[str, Problem, dict[str, float]]]:
     return cases
 
 
-def reference_attempts(domain: Domain, problem: Problem, scores: dict[str, float],
-                       gamma: float, attempts: int) -> list[int]:
-    """The object counts of sgkit's first ``attempts`` reduced problems."""
-    sets = threshold_sets(scores, gamma, [o.name for o in problem.objects])
-    return [len(problem.restrict(keep, domain).objects) for _, keep in list(sets)[:attempts]]
-
-
 def _check_loop(report: Report, name: str, student: Incremental, problem: Problem,
                 scores: dict[str, float], gamma: float) -> None:
     domain = blocks_domain()
     expected = incremental(domain, problem, scores, gamma)
-    counts = reference_attempts(domain, problem, scores, gamma, expected.iterations)
+    counts = [objects for _, objects, _ in expected.attempts]
     wanted = f"a valid plan after attempts keeping {counts} objects"
     out, error = attempt(lambda: student(domain, problem, dict(scores), gamma), sgkit_ploi())
     if error is None and not (isinstance(out, tuple) and len(out) == 2):

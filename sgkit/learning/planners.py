@@ -69,7 +69,9 @@ class GuidedResult(PlanResult):
     times add up all attempts. ``objects_used`` counts the objects of the last reduced
     problem (goal objects included), ``iterations`` the planning attempts, ``thresholds``
     the score threshold of each, ``invalid_plans`` the reduced plans the full problem
-    rejected. ``inference_time`` is the scorer's time, ``total_time`` everything.
+    rejected. ``attempts`` lists each attempt of the PLOI planners as (threshold, objects
+    of its reduced problem, outcome: "valid plan", "invalid plan" or "no plan (reason)").
+    ``inference_time`` is the scorer's time, ``total_time`` everything.
     """
 
     objects_used: int = 0
@@ -80,6 +82,7 @@ class GuidedResult(PlanResult):
     invalid_plans: int = 0
     thresholds: list[float] = field(default_factory=list)
     kept: frozenset[str] = frozenset()
+    attempts: list[tuple[float, int, str]] = field(default_factory=list)
 
     def add_attempt(self, found: PlanResult, threshold: float) -> None:
         """Book one planning attempt at ``threshold``: its search's counters and times."""
@@ -182,7 +185,11 @@ class _Attempts:
         self.result.objects_used = len(reduced.objects)
         self.result.kept = frozenset(o.name for o in reduced.objects)
         complete = len(reduced.objects) == len(self.problem.objects)
-        return self.result.accept(found, self.domain, self.problem, complete)
+        accepted = self.result.accept(found, self.domain, self.problem, complete)
+        outcome = ("valid plan" if accepted else "invalid plan" if found.solved
+                   else f"no plan ({found.reason})")
+        self.result.attempts.append((threshold, len(reduced.objects), outcome))
+        return accepted
 
 
 # --- the planners ----------------------------------------------------------------------------
