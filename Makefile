@@ -2,7 +2,7 @@ PYTHON ?= python3
 PY := .venv/bin/python
 STAMP := .venv/.installed
 
-.PHONY: venv .venv test test-slow lab demo bench screenshots clean
+.PHONY: venv .venv test test-slow lab demo bench screenshots book clean
 
 venv .venv: $(STAMP)
 	$(PY) scripts/fetch_test_data.py
@@ -31,6 +31,10 @@ bench: venv
 
 screenshots: venv
 	$(PY) scripts/screenshots.py
+
+# The course as a website, every notebook executed (outputs only in build/book, never in git).
+book: venv
+	$(PY) -m sphinx -b html -c book . build/book
 
 clean:
 	rm -rf .venv .cache .pytest_cache build dist tests/data/external

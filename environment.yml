@@ -21,6 +21,7 @@ dependencies:
       - pytest-timeout
       - nbclient
       - nbgrader==0.9.6
+      - myst-nb==1.4.0
       - ipykernel
       - nbformat
       - playwright

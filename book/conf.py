@@ -1,0 +1,25 @@
+"""Sphinx + MyST-NB configuration of the course book (``make book``).
+
+The source folder is the repository itself (``sphinx-build -c book . build/book``), so that
+the notebooks execute in ``notebooks/``, where they find the repository as they do in
+JupyterLab; only ``book/*.md`` and ``notebooks/*.ipynb`` are read. Every notebook is executed
+at build time: the outputs, figures and widget states live in the built site only, and
+git keeps the notebooks stripped.
+"""
+
+project = "sgkit: task planning over 3D scene graphs"
+author = "the sgkit authors"
+extensions = ["myst_nb"]
+root_doc = "book/index"
+include_patterns = ["book/*.md", "notebooks/*.ipynb"]
+exclude_patterns = [".venv", "build", "dist", ".cache", "tests", "benchmarks", "data", "course",
+                    "notebooks/assignments", "**/.ipynb_checkpoints"]
+myst_enable_extensions = ["dollarmath"]
+myst_heading_anchors = 3
+nb_execution_mode = "force"             # outputs come from running, never from git
+nb_execution_timeout = 1200
+nb_execution_raise_on_error = True
+nb_execution_show_tb = True
+html_theme = "alabaster"
+html_title = project
+html_theme_options = {"page_width": "1200px", "sidebar_width": "240px"}
