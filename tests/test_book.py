@@ -28,12 +28,13 @@ pytestmark = pytest.mark.slow
 def book(tmp_path_factory) -> Path:
     """The book built as ``make book`` builds it, warnings turned into errors."""
     out = tmp_path_factory.mktemp("book")
+    warnings = out / "warnings.txt"
     build = subprocess.run([sys.executable, "-m", "sphinx", "-b", "html", "-c", "book", "-W",
-                            "--keep-going", "-q", ".", str(out)],
+                            "--keep-going", "-q", "-w", str(warnings), ".", str(out / "html")],
                            cwd=ROOT, capture_output=True, text=True, timeout=3600)
     assert build.returncode == 0, build.stderr[-4000:]
-    assert build.stderr.strip() == "", build.stderr[-4000:]
-    return out
+    assert warnings.read_text().strip() == ""       # the kernels' own chatter is not Sphinx's
+    return out / "html"
 
 
 def test_every_chapter_is_built_with_outputs_and_git_stays_stripped(book):
