@@ -50,6 +50,7 @@ def _functions(owner: object, module: str) -> Iterator[FunctionType]:
     """The plain functions of a module or class that were defined in ``module``."""
     for value in vars(owner).values():
         value = getattr(value, "__func__", value)               # static and class methods
+        value = getattr(value, "__wrapped__", value)            # functools.cache and kin
         value = getattr(value, "fget", None) or getattr(value, "func", None) or value
         if isinstance(value, FunctionType) and value.__module__ == module:
             yield value
