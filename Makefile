@@ -9,7 +9,7 @@ TORCH_INDEX ?= https://download.pytorch.org/whl/cpu
 # Jupyter refuses to start as root (containers, cloud notebooks) unless told it may.
 LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
-.PHONY: venv .venv test-data test test-slow lab demo bench screenshots clean
+.PHONY: venv .venv test-data test test-slow lab demo bench screenshots book clean
 
 venv .venv: $(STAMP)
 
@@ -44,6 +44,10 @@ bench: venv test-data
 
 screenshots: venv
 	$(PY) scripts/screenshots.py
+
+# The course as a website, every notebook executed (outputs only in build/book, never in git).
+book: venv
+	$(PY) -m sphinx -b html -c book . build/book
 
 clean:
 	rm -rf .venv .cache .pytest_cache build dist tests/data/external

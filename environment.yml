@@ -24,6 +24,8 @@ dependencies:
       - pytest
       - pytest-timeout
       - nbclient
+      - nbgrader==0.9.6
+      - myst-nb==1.4.0
       - ipykernel
       - nbformat
       - playwright
