@@ -60,13 +60,9 @@ from sgkit.domains import house, sgplan  # noqa: E402
 from sgkit.domains.house.tasks import house_name, house_seed, shared_house, targets  # noqa: E402
 from sgkit.learning import experiments  # noqa: E402
 from sgkit.learning.guidance import knn_scorer, pruning_scorer, random_scorer  # noqa: E402
-from sgkit.learning.labels import plan_objects  # noqa: E402
+from sgkit.learning.labels import plan_objects, pruned_plan_objects  # noqa: E402
 from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
 from sgkit.pddl import Domain, Problem  # noqa: E402
-from sgkit.pddl.model import goal_objects  # noqa: E402
-from sgkit.planner import solve  # noqa: E402
-from sgkit.scenegraph.prune import prune  # noqa: E402
-from sgkit.validate import validate_plan  # noqa: E402
 from sgkit.viz.plots import save_figure  # noqa: E402
 
 NAME = "learning_scenes"
@@ -143,13 +139,7 @@ def house_suite(rearrangements: int, couriers: int, train_per_type: int, k: int 
 def label(domain: Domain, problem: Problem, via_pruning: bool) -> set[str]:
     """Plan labels (the objects a plan acts on, and the goal's); ``via_pruning`` finds the
     plan on the SCRUB-pruned problem and checks it on the full problem first."""
-    if not via_pruning:
-        return plan_objects(domain, problem)
-    found = solve(domain, prune(problem, domain), timeout=60)
-    if not (found.solved and validate_plan(domain, problem, found.actions).valid):
-        raise ValueError(f"{problem.name}: no plan on the pruned problem valid on the full one")
-    named = {arg for op in found.plan for arg in op.args}
-    return (named & {o.name for o in problem.objects}) | goal_objects(problem.goal)
+    return pruned_plan_objects(domain, problem) if via_pruning else plan_objects(domain, problem)
 
 
 def train_checkpoint(scenes: Scenes, path: Path, via_pruning: bool, epochs: int) -> dict:

@@ -18,9 +18,13 @@ from pathlib import Path
 
 from .planners import PLANNERS, planners
 from .store import Store, StoreError
-from .tasks import load_tasks, select, stratified_sample
+from ..learning.suites import TASKOGRAPHY_TRAIN
+from .tasks import load_tasks, select, stratified_sample, taskography_tasks
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
+# Wall-clock seconds per run by suite: the thesis's 10 s on SGPlan; 30 s on Taskography,
+# whose problems are 10-50 times larger (the limit its own benchmark uses for PLOI).
+SUITE_TIMEOUTS = {"sgplan": 10.0, "taskography": 30.0}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,7 +47,17 @@ def _positive(text: str) -> int:
 
 def run_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="sgkit bench run",
-                     description="Run planners on SGPlan tasks into a resumable store.")
+                     description="Run planners on SGPlan or Taskography tasks into a "
+                                 "resumable store.")
+    parser.add_argument("--suite", choices=tuple(SUITE_TIMEOUTS), default="sgplan",
+                        help="sgplan (thesis 4.1) or taskography (the imported Gibson "
+                             "problems, data/taskography/; default: sgplan)")
+    parser.add_argument("--domains", type=_names, default=None,
+                        help="with --suite taskography: comma-separated domains "
+                             "(default: all eight)")
+    parser.add_argument("--unseen", action="store_true",
+                        help="with --suite taskography: only the train-split problems the "
+                             "shipped PLOI checkpoints did not train on (the last 10 of 40)")
     parser.add_argument("--out", required=True, type=Path,
                         help="the results store (JSON lines; reruns resume it)")
     parser.add_argument("--tasks", type=Path, default=None,
@@ -60,8 +74,9 @@ def run_parser() -> argparse.ArgumentParser:
                         help="N tasks of each task type, spread evenly over the splits")
     parser.add_argument("--seed", type=int, default=0, help="seed of --sample")
     parser.add_argument("--jobs", type=_positive, default=1, help="runs at a time")
-    parser.add_argument("--timeout", type=float, default=10.0,
-                        help="wall-clock seconds per run (default 10, as in the thesis)")
+    parser.add_argument("--timeout", type=float, default=None,
+                        help="wall-clock seconds per run (default 10 on sgplan, as in the "
+                             "thesis; 30 on taskography)")
     parser.add_argument("--memory", type=_positive, default=2048,
                         help="address-space limit per run in MB (default 2048)")
     parser.add_argument("--dask", action="store_true",
@@ -84,10 +99,23 @@ def bench_run_command(argv: list[str]) -> int:
         missing = [why for p in chosen if (why := p.missing())]
         if missing:
             raise ValueError(missing[0])
-        tasks = select(load_tasks(args.tasks), args.split, args.task_type, args.limit)
+        timeout = args.timeout if args.timeout is not None else SUITE_TIMEOUTS[args.suite]
+        if args.suite == "taskography":
+            if args.tasks is not None:
+                raise ValueError("--tasks names an SGPlan task folder; --suite taskography "
+                                 "reads data/taskography/ (--domains, --split)")
+            splits = args.split or ["train"]
+            skip = TASKOGRAPHY_TRAIN if args.unseen else 0
+            tasks = [t for split in splits
+                     for t in taskography_tasks(args.domains, split, skip)]
+            tasks = select(tasks, None, None, args.limit)
+        elif args.domains is not None or args.unseen:
+            raise ValueError("--domains and --unseen go with --suite taskography")
+        else:
+            tasks = select(load_tasks(args.tasks), args.split, args.task_type, args.limit)
         if args.sample is not None:
             tasks = stratified_sample(tasks, args.sample, args.seed)
-        runs, notes = plan_runs(tasks, chosen, args.timeout, args.memory)
+        runs, notes = plan_runs(tasks, chosen, timeout, args.memory)
         store = Store(args.out)
         store.done()
     except (ValueError, FileNotFoundError, StoreError) as error:
@@ -101,7 +129,7 @@ def bench_run_command(argv: list[str]) -> int:
     else:
         dispatch = partial(local_results, jobs=args.jobs)
         how = "local"
-    settings = {"jobs": args.jobs, "dispatch": how, "timeout": args.timeout,
+    settings = {"jobs": args.jobs, "dispatch": how, "timeout": timeout, "suite": args.suite,
                 "memory_mb": args.memory, "tasks": len(tasks)}
     try:
         summary = run_benchmark(runs, store, dispatch, argv, not args.quiet, settings)

@@ -179,6 +179,60 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
     return "\n".join(sections)
 
 
+def render_taskography(records: list[Record], sessions: list[Record], figures: dict[str, str],
+                       title: str, made_by: str = "sgkit bench report") -> str:
+    """The report page of a Taskography store: per domain, ours beside the published."""
+    df = reports.results_frame(records)
+    planners = list(dict.fromkeys(df["planner"]))
+    md = reports.markdown
+    domains = list(dict.fromkeys(df["task_type"]))
+    sections = [
+        f"# {title}",
+        "",
+        f"Written by `{made_by}` on {datetime.now():%Y-%m-%d %H:%M} from "
+        f"{len(df)} results ({df['task'].nunique()} problems x {len(planners)} planners).",
+        "",
+        "## How these numbers were made",
+        "",
+        *session_lines(sessions),
+        f"- Limits per run: {df['timeout'].max():g} s wall-clock, "
+        f"{df['memory_mb'].max()} MB address space; every plan replayed by `sgkit.validate` "
+        "on the full problem.",
+        f"- Versions: {versions(df)}",
+        "- Planners (each run as a whole process, in a fresh folder):",
+        *[f"  {planner_line(p)}" for p in planners],
+        "",
+        "Problems by domain and split:",
+        "",
+        md(tasks_table(df)),
+        "",
+        "## Success rate and mean time (s) per domain",
+        "",
+        "Ours: the share of problems solved with a valid plan within the limit, and the mean "
+        "end-to-end wall-clock time over the solved ones.",
+        "",
+        md(reports.by_domain(df)),
+        "",
+        "Published (Taskography, CoRL 2021; test splits, on its own machine and limits; T is "
+        "mean planning time for FD, FF and BFWS and wall time for PLOI and hierarchical):",
+        "",
+        md(reports.published_by_domain().reindex(domains)),
+        "",
+        "## How the runs ended",
+        "",
+        md(reports.outcomes(df)),
+        "",
+        "## Figures",
+        "",
+        *[f"![{name}]({path})\n" for name, path in figures.items()],
+    ]
+    return "\n".join(sections)
+
+
+def is_taskography(df: pd.DataFrame) -> bool:
+    return all(str(t).startswith("taskography") for t in df["task_type"].cat.categories)
+
+
 def write_report(store_path: str | Path, out: str | Path | None = None,
                  ablate: str | None = None) -> Path:
     """Write ``OUT/<store name>.md`` and its figures under ``OUT/figures/``."""
@@ -186,11 +240,18 @@ def write_report(store_path: str | Path, out: str | Path | None = None,
     out = Path(out) if out is not None else store.path.parent
     stem = store.path.stem
     df = reports.results_frame(store.results())
-    paths = plots.save(df, out / "figures", stem)
+    taskography = is_taskography(df)
+    figure_set = plots.TASKOGRAPHY_FIGURES if taskography else plots.FIGURES
+    paths = plots.save(df, out / "figures", stem, figure_set)
     figures = {name: path.relative_to(out).as_posix() for name, path in paths.items()}
     page = out / f"{stem}.md"
     made_by = shlex.join(["sgkit", "bench", "report", "--store", str(store_path),
                           "--out", str(out)])
-    page.write_text(render(store.results(), store.sessions(), figures,
-                           f"SGPlan benchmark: {stem}", ablate, made_by))
+    if taskography:
+        text = render_taskography(store.results(), store.sessions(), figures,
+                                  f"Taskography benchmark: {stem}", made_by)
+    else:
+        text = render(store.results(), store.sessions(), figures,
+                      f"SGPlan benchmark: {stem}", ablate, made_by)
+    page.write_text(text)
     return page

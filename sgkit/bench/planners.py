@@ -37,10 +37,12 @@ import re
 import shutil
 import sys
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import sgkit
 
+from ..domains.pddlgym import load_domain
 from ..pddl import Domain
 
 # Fast Downward's exit codes (its driver's returncodes.py): a plan found (0, or 1-3 when an
@@ -154,6 +156,35 @@ class Sgkit(Planner):
         return Answer(result["reason"] if result["reason"] != "node-limit" else "failed",
                       "\n".join(result["plan"]) if result["solved"] else None,
                       result["time"], result["expanded"])
+
+
+def domain_model(domain: Domain) -> Path:
+    """The shipped PLOI checkpoint of a domain: ``data/models/ploi-<domain name>.pt``."""
+    from ..learning.training import MODELS_DIR   # torch only for the runs that need it
+
+    return MODELS_DIR / f"ploi-{domain.name}.pt"
+
+
+@dataclass(frozen=True)
+class SgkitGuided(Sgkit):
+    """``sgkit plan --guidance gnn`` with the domain's shipped PLOI checkpoint, as a whole
+    process (model loading and inference included in its time). It runs on the domains a
+    checkpoint ships for (:func:`domain_model`)."""
+
+    mode: str = "incremental"
+
+    def command(self, domain: Path, problem: Path) -> list[str]:
+        model = domain_model(parse_domain_file(domain))
+        return super().command(domain, problem) + ["--guidance", "gnn", "--model", str(model),
+                                                   "--mode", self.mode]
+
+    def supports(self, domain: Domain) -> bool:
+        return domain_model(domain).is_file()
+
+
+@cache
+def parse_domain_file(path: Path) -> Domain:
+    return load_domain(path)[1]
 
 
 # --- Fast Downward ---------------------------------------------------------------------------
@@ -281,6 +312,13 @@ PLANNERS: dict[str, Planner] = {p.name: p for p in (
     Sgkit("ehc", "sgkit: enforced hill-climbing, h_FF, helpful actions (FF)", "ehc", "ff"),
     Sgkit("astar-max", "sgkit: A* with h_max", "astar", "max"),
     Sgkit("regression", "sgkit: regression (backward) search", "regression", "ff"),
+    SgkitGuided("ploi", "sgkit: PLOI (thesis 2.4.2a) with the domain's shipped checkpoint, "
+                "incremental planning", "lazy-gbfs", "ff"),
+    SgkitGuided("ploi-agenda", "sgkit: PLOI's scores with FF's goal agenda, one goal fact at "
+                "a time, each on its own kept objects", "lazy-gbfs", "ff", "agenda"),
+    SgkitGuided("ploi-hierarchical", "sgkit: PLOI scoring rooms first, then the objects in "
+                "the kept rooms (Taskography's hierarchical planner)", "lazy-gbfs", "ff",
+                "hierarchical"),
     FastDownward("fd-lama-first", "Fast Downward: lama-first", ("--alias", "lama-first")),
     FastDownward("fd-classic", "Fast Downward: lazy greedy, h_FF, preferred operators", (),
                  ("--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])")),

@@ -13,6 +13,7 @@ server as on a laptop.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
@@ -22,7 +23,7 @@ from matplotlib.figure import Figure
 
 from . import reports
 
-MARKERS = ("o", "s", "^", "D")
+MARKERS = ("o", "s", "^", "D", "v")
 
 
 def bars(ax: Axes, table: pd.DataFrame, title: str, ylabel: str,
@@ -103,14 +104,28 @@ def figure_22(df: pd.DataFrame) -> Figure:
     return _finish(figure, axes)
 
 
+def taskography_figure(df: pd.DataFrame) -> Figure:
+    """Success rate and mean time per Taskography domain, the published values as markers."""
+    figure, axes = _pair("Taskography: success rate and mean time by domain")
+    ours, published = reports.by_domain(df), reports.published_by_domain()
+    for ax, (measure, label) in zip(axes, (("success", "success rate"),
+                                           ("T", "mean time over solved (s)"))):
+        theirs = published.xs(measure, axis=1, level=1).T.reindex(columns=ours.index)
+        bars(ax, ours.xs(measure, axis=1, level=1).T, label, label, theirs)
+    axes[0].set_ylim(0, 1.05)
+    return _finish(figure, axes)
+
+
 FIGURES = {"figure17": figure_17, "figure21": figure_21, "figure22": figure_22}
+TASKOGRAPHY_FIGURES = {"by_domain": taskography_figure}
 
 
-def save(df: pd.DataFrame, folder: Path, prefix: str) -> dict[str, Path]:
-    """Write every figure as ``folder/<prefix>-<figure>.png``; returns name -> path."""
+def save(df: pd.DataFrame, folder: Path, prefix: str,
+         figures: dict[str, Callable[[pd.DataFrame], Figure]] = FIGURES) -> dict[str, Path]:
+    """Write each figure as ``folder/<prefix>-<figure>.png``; returns name -> path."""
     folder.mkdir(parents=True, exist_ok=True)
     paths = {}
-    for name, draw in FIGURES.items():
+    for name, draw in figures.items():
         figure = draw(df)
         paths[name] = folder / f"{prefix}-{name}.png"
         figure.savefig(paths[name], dpi=110)

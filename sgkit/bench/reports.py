@@ -199,6 +199,37 @@ def target(df: pd.DataFrame, planner: str = "classic",
     return lines
 
 
+# --- Taskography -------------------------------------------------------------------------
+
+def by_domain(df: pd.DataFrame) -> pd.DataFrame:
+    """Success rate and mean end-to-end time over solved runs, per Taskography domain (rows)
+    and planner: the layout of Taskography's own tables (the domain is the task type)."""
+    solved = df[df["solved"]]
+    columns = {}
+    for planner in dict.fromkeys(df["planner"]):
+        mine = df[df["planner"] == planner].groupby("task_type", observed=True)
+        columns[(planner, "success")] = mine["solved"].mean()
+        columns[(planner, "T")] = (solved[solved["planner"] == planner]
+                                   .groupby("task_type", observed=True)["wall_time"].mean())
+    table = pd.DataFrame(columns)
+    table.columns = pd.MultiIndex.from_tuples(table.columns)
+    table.index = list(table.index)
+    return table
+
+
+def published_by_domain() -> pd.DataFrame:
+    """Taskography's published test-split results in the layout of :func:`by_domain`
+    (T is planning time for the classical planners, wall time for PLOI and hierarchical)."""
+    rows = {}
+    for domain, cells in thesis.TASKOGRAPHY.items():
+        rows[domain] = {(f"{name} (published)", m): (None if cell is None else cell[i])
+                        for name, cell in zip(thesis.TASKOGRAPHY_PLANNERS, cells)
+                        for i, m in enumerate(("success", "T"))}
+    table = pd.DataFrame(rows).T
+    table.columns = pd.MultiIndex.from_tuples(table.columns)
+    return table
+
+
 # --- Markdown ----------------------------------------------------------------------------
 
 def cell(value: object, digits: int = 2) -> str:

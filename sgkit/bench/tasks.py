@@ -19,6 +19,7 @@ import random
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..domains import taskography
 from ..domains.sgplan import read_index, task_folder
 
 
@@ -44,6 +45,21 @@ def load_tasks(folder: str | Path | None = None) -> list[BenchTask]:
     return [BenchTask(row["id"], row["split"], row["task_type"], domain,
                       str((folder / row["problem"]).resolve()))
             for row in read_index(folder)]
+
+
+def taskography_tasks(domains: list[str] | None = None, split: str = "train", skip: int = 0
+                      ) -> list[BenchTask]:
+    """The imported Taskography problems of ``domains`` (default: all eight) in one split,
+    as benchmark tasks, less the first ``skip`` of each domain. Each domain is a "task
+    type" of the report, so the tables have a row per domain as Taskography's do; the task
+    id names domain, split and problem."""
+    tasks = []
+    for name in domains or taskography.DOMAINS:
+        domain = str(taskography.domain_path(name).resolve())
+        for path in taskography.problem_paths(name, split)[skip:]:
+            tasks.append(BenchTask(f"{name}/{split}/{path.stem}", split, name, domain,
+                                   str(path.resolve())))
+    return tasks
 
 
 def select(tasks: list[BenchTask], splits: list[str] | None = None,

@@ -46,3 +46,25 @@ TABLE_13 = {
 #: hill-climbing with h_FF: sgkit's ``ehc``).
 COUNTERPART = {"FF-X": "ehc", "FD-Classic": "fd-classic", "FD-Dijkstra's": "fd-dijkstra",
                "FD-CEA": "fd-cea"}
+
+#: Taskography's published results (Agia et al., CoRL 2021), the JSON files under
+#: ``benchmark/`` in the public ``taskography-api`` repository: test splits, per domain,
+#: (success rate, mean planning time in s) for FD lama-first, FF and BFWS, and
+#: (success rate, mean wall time in s) for PLOI and the hierarchical planner; ``None`` where
+#: the paper reports no run. Their machine, limits and test problems, not ours.
+TASKOGRAPHY_PLANNERS = ("FD lama-first", "FF", "BFWS", "PLOI", "hierarchical")
+TASKOGRAPHY = {
+    "taskographyv2tiny1": ((0.67, 2.96), (1.00, 0.19), (0.78, 0.90), (1.00, 0.59), (1.00, 0.54)),
+    "taskographyv2medium1": ((0.79, 2.48), (1.00, 0.25), (0.77, 0.60), (1.00, 0.42), None),
+    "taskographyv2tiny10": ((0.49, 7.68), (0.93, 7.04), (0.82, 0.57), (1.00, 0.96), (1.00, 0.81)),
+    "taskographyv2medium10": ((0.51, 6.35), (0.91, 5.30), (0.77, 0.41), (1.00, 0.86),
+                              (1.00, 0.78)),
+    "taskographyv3tiny10bagslots10": ((0.44, 7.50), (0.27, 14.62), (0.55, 4.28), (1.00, 3.53),
+                                      (1.00, 2.75)),
+    "taskographyv3medium10bagslots10": ((0.37, 6.80), (0.22, 14.27), (0.70, 2.81),
+                                        (1.00, 2.63), None),
+    "taskographyv4medium5": ((0.54, 4.11), (0.63, 3.04), (0.57, 0.80), (0.76, 2.26),
+                             (0.76, 2.89)),
+    "taskographyv5medium5bagslots5": ((0.55, 3.31), (0.63, 4.81), (0.62, 0.67), (0.70, 6.26),
+                                      (0.73, 5.02)),
+}

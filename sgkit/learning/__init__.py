@@ -19,6 +19,7 @@ attributes. The package, one idea per module:
 * ``experiments``: methods side by side on test problems, the thesis's summary columns, and
   peer planners (Fast Downward) as rows or as PLOI's inner planner.
 * ``layers``: GCN, R-GCN, GAT and message passing written out, for notebook 06.
-* ``suites``: the Blocks train/test suites of the thesis's experiments and PDDLGym folders.
+* ``suites``: the Blocks train/test suites of the thesis's experiments, PDDLGym folders
+  and the imported Taskography domains (first 30 train problems to learn, 10 to test).
 * ``thesis_numbers``: the thesis's published Tables 7-11, printed beside ours.
 """

@@ -15,7 +15,8 @@ three ways of choosing the positives, all here:
   along the trajectory of a regression planner, from the goal back to the initial state:
   the objects a backward chain of subgoals actually reaches (in the thesis, fewer and more
   precise labels than sufficient sets).
-* :func:`plan_objects`: the objects a forward plan on the full problem acts on.
+* :func:`plan_objects`: the objects a forward plan on the full problem acts on, and
+  :func:`pruned_plan_objects` the same for a plan found on a scene graph pruned first.
 
 All three add the goal's objects, which every reduced problem keeps anyway
 (:meth:`Problem.restrict`), and return a set of object names.
@@ -36,8 +37,11 @@ from ..grounding import Task, ground
 from ..pddl import Domain, Problem
 from ..pddl.model import goal_objects
 from ..planner import solve
+from ..scenegraph.prune import prune
 from ..search import Budget, regression_plan
 from ..validate import validate_plan
+from .guidance import pruning_scorer
+from .planners import goal_agenda
 
 Example = tuple[Domain, Problem, set[str]]
 THESIS_PROBLEM_SIZE = 135       # objects of the thesis's Figure 19 problems ("135 total objects")
@@ -152,10 +156,31 @@ def plan_objects(domain: Domain, problem: Problem, timeout: float | None = 10.0)
     return (named & {o.name for o in problem.objects}) | goal_objects(problem.goal)
 
 
+def pruned_plan_objects(domain: Domain, problem: Problem, timeout: float | None = 60.0,
+                        agenda: bool = False) -> set[str]:
+    """Plan labels found the cheap way on scene graphs: plan on the SCRUB-pruned problem
+    (:func:`sgkit.scenegraph.prune.prune`), check the plan on the full problem, and label
+    the objects it acts on and the goal's. A full building takes the plain planner up to a
+    minute; its pruned problem a fraction of a second, and SCRUB keeps a superset of what a
+    plan needs. In a Gibson building (Taskography) even the pruned problem of ten goal
+    facts is too large to plan at once: ``agenda`` plans one goal fact at a time, each on
+    its own pruned problem (:func:`sgkit.learning.planners.goal_agenda` driven by SCRUB's
+    rules), which returns a plan of the full problem."""
+    if agenda:
+        found = goal_agenda(domain, problem, pruning_scorer(), timeout=timeout)
+    else:
+        found = solve(domain, prune(problem, domain), timeout=timeout)
+    if not (found.solved and validate_plan(domain, problem, found.actions).valid):
+        raise ValueError(f"{problem.name}: no plan on the pruned problem valid on the full one")
+    named = {arg for op in found.plan for arg in op.args}
+    return (named & {o.name for o in problem.objects}) | goal_objects(problem.goal)
+
+
 LABELERS: dict[str, Callable[..., set[str]]] = {
     "sufficient": sufficient_objects,
     "regression": regression_objects,
     "plan": plan_objects,
+    "pruned-plan": pruned_plan_objects,
 }
 
 

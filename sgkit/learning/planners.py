@@ -112,8 +112,9 @@ class GuidedResult(PlanResult):
 # --- keeping what kept objects need ---------------------------------------------------------
 
 def is_scene_problem(domain: Domain) -> bool:
-    """Whether ``domain`` writes a scene graph that sgkit can read (SGPlan's, the house's)."""
-    return domain.name in prune.HIERARCHIES
+    """Whether ``domain`` writes a scene graph that sgkit can read (SGPlan's, the house's,
+    Taskography's)."""
+    return prune.writes_scene_graph(domain)
 
 
 def support_closure(domain: Domain, problem: Problem) -> Closure:

@@ -32,6 +32,7 @@ import random
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from ..domains import taskography
 from ..domains.blocks import blocks_domain, generate
 from ..domains.pddlgym import load, problem_files
 from ..pddl import Domain, Problem
@@ -123,3 +124,17 @@ def pddlgym_suite(pddl_dir: str | Path, name: str) -> Suite:
     domain, train = load_folder(pddl_dir / name, domain_file)
     _, test = load_folder(pddl_dir / f"{name}_test", domain_file)
     return Suite(name, domain, train, test)
+
+
+#: Taskography problems a model trains on: the first 30 of a domain's train split (in
+#: numeric order); the other 10 are its test problems, which no model of it has seen.
+TASKOGRAPHY_TRAIN = 30
+
+
+def taskography_suite(name: str, train_count: int = TASKOGRAPHY_TRAIN) -> Suite:
+    """One imported Taskography domain (:mod:`sgkit.domains.taskography`) as a suite: its
+    train split cut in two, since only the train splits ship (the public test splits
+    import with ``scripts/import_taskography.py``)."""
+    folder = taskography.domain_path(name).parent / "train"
+    domain, problems = load_folder(folder, taskography.domain_path(name))
+    return Suite(name, domain, problems[:train_count], problems[train_count:])

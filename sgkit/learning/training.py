@@ -368,7 +368,7 @@ def fit(network: nn.Module, training: list[Item], validation: list[Item],
 
 # --- sgkit train ----------------------------------------------------------------------------
 
-LABELS = ("plan", "sufficient", "regression")        # sgkit.learning.labels.LABELERS keys
+LABELS = ("plan", "sufficient", "regression", "pruned-plan")   # labels.LABELERS keys
 
 
 def problem_paths(spec: str, domain_file: str | Path) -> list[Path]:
