@@ -71,7 +71,7 @@ def reference(tasks, tmp_path_factory) -> Store:
 
 def test_registry_has_one_name_per_configuration():
     assert list(PLANNERS) == ["classic", "cea", "dijkstra", "ehc", "astar-max", "regression",
-                              "fd-lama-first", "fd-classic", "fd-cea", "fd-dijkstra",
+                              "ploi", "ploi-agenda", "ploi-hierarchical", "fd-lama-first", "fd-classic", "fd-cea", "fd-dijkstra",
                               "pyperplan-gbf-hff"]
     assert all(name == planner.name for name, planner in PLANNERS.items())
     with pytest.raises(ValueError, match="unknown planner.*nope"):

@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import plots, reports
-from .planners import PLANNERS, Planner, fast_downward_driver
+from .planners import PLANNERS, Planner, Pyperplan, fast_downward_driver
 from .store import Record, Store
 
 TABLE_6_DEFAULT = ("fd-dijkstra", "dijkstra", "classic")   # the thesis ablates FD-Dijkstra
@@ -39,7 +39,8 @@ def absent_lines(present: list[str]) -> list[str]:
     absent = [p for p in PLANNERS.values() if p.name not in present]
     if not absent:
         return []
-    why = {p.name: " (reads STRIPS only)"
+    why = {p.name: " (reads STRIPS only)" if isinstance(p, Pyperplan) else
+           " (runs where a PLOI checkpoint ships for the domain)"
            for p in absent if type(p).supports is not Planner.supports}
     return ["- Not run here: " + ", ".join(f"`{p.name}`{why.get(p.name, '')}"
                                           for p in absent)]

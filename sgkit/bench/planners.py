@@ -104,6 +104,10 @@ class Planner:
         """Whether the planner reads this domain's PDDL (pyperplan reads STRIPS only)."""
         return True
 
+    def why_not(self, domain: Domain) -> str:
+        """Why the planner does not run on a domain it does not :meth:`support`."""
+        return "it cannot read their domain's PDDL"
+
     def version(self) -> str:
         return sgkit.__version__
 
@@ -180,6 +184,9 @@ class SgkitGuided(Sgkit):
 
     def supports(self, domain: Domain) -> bool:
         return domain_model(domain).is_file()
+
+    def why_not(self, domain: Domain) -> str:
+        return f"no shipped checkpoint {domain_model(domain).name} for their domain"
 
 
 @cache

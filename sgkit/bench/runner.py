@@ -234,16 +234,18 @@ def plan_runs(tasks: list[BenchTask], planners: list[Planner], timeout: float = 
               memory_mb: int = DEFAULT_MEMORY_MB) -> tuple[list[Run], list[str]]:
     """Every planner on every task, task by task (so an interrupted benchmark has all the
     planners on the tasks it reached), and notes on the pairs left out because the planner
-    cannot read the domain (pyperplan on SGPlan)."""
+    does not run on the domain (pyperplan on SGPlan, PLOI without a checkpoint for it)."""
     runs, skipped = [], {}
     for task in tasks:
         for planner in planners:
-            if planner.supports(parsed_domain(task.domain)):
+            domain = parsed_domain(task.domain)
+            if planner.supports(domain):
                 runs.append(Run(planner, task, timeout, memory_mb))
             else:
-                skipped[planner.name] = skipped.get(planner.name, 0) + 1
-    notes = [f"{name} skipped on {count} task(s): it cannot read their domain's PDDL"
-             for name, count in skipped.items()]
+                why = planner.why_not(domain)
+                skipped[planner.name, why] = skipped.get((planner.name, why), 0) + 1
+    notes = [f"{name} skipped on {count} task(s): {why}"
+             for (name, why), count in skipped.items()]
     return runs, notes
 
 
