@@ -36,6 +36,7 @@ import random
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from ..domains import taskography
 from ..domains.blocks import blocks_domain, generate
 from ..domains.pddlgym import PDDLGYM_DIR, load, problem_files
 from ..pddl import Domain, Problem, write_domain, write_problem
@@ -156,3 +157,17 @@ def ploi_suite(pddl_dir: str | Path = PDDLGYM_DIR) -> Suite:
     (``scripts/fetch_test_data.py`` puts them in :data:`~sgkit.domains.pddlgym.PDDLGYM_DIR`).
     """
     return pddlgym_suite(pddl_dir, PLOI_SUITE)
+
+
+#: Taskography problems a model trains on: the first 30 of a domain's train split (in
+#: numeric order); the other 10 are its test problems, which no model of it has seen.
+TASKOGRAPHY_TRAIN = 30
+
+
+def taskography_suite(name: str, train_count: int = TASKOGRAPHY_TRAIN) -> Suite:
+    """One imported Taskography domain (:mod:`sgkit.domains.taskography`) as a suite: its
+    train split cut in two, since only the train splits ship (the public test splits
+    import with ``scripts/import_taskography.py``)."""
+    folder = taskography.domain_path(name).parent / "train"
+    domain, problems = load_folder(folder, taskography.domain_path(name))
+    return Suite(name, domain, problems[:train_count], problems[train_count:])
