@@ -41,6 +41,7 @@ from torch import nn
 from torch.nn.functional import logsigmoid
 
 from ..options import Parser, output_file, positive_int
+from ..paths import data_dir
 from ..progress import progress as progress_bar
 from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
@@ -56,7 +57,7 @@ Item = TypeVar("Item")            # what :func:`fit` trains on: a problem's samp
 Batch = TypeVar("Batch")          # ... and what a group of them becomes for the network
 #: The checkpoints shipped with sgkit (``data/models/`` of the repository, with a README
 #: saying which script made each): what notebooks, tests and experiment scripts load.
-MODELS_DIR = Path(__file__).resolve().parents[2] / "data" / "models"
+MODELS_DIR = data_dir() / "models"
 
 
 @dataclass(frozen=True)
