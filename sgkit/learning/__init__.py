@@ -12,6 +12,8 @@ attributes. The package, one idea per module:
 * ``models``: PLOI's encode-process-decode GNN and the thesis's GAT (3.2.2).
 * ``training``: the weighted cross-entropy loss, early stopping, checkpoints, ``sgkit train``.
 * ``labels``: what to train on: greedy sufficient object sets, regression and plan labels.
+* ``inference``: a checkpoint's object scores on numpy, so ``sgkit plan`` never imports
+  torch (issue 14: a guided plan in under a second, whole process included).
 * ``guidance``: scorers over objects: the trained models, random guidance, K-NN to the goal.
 * ``planners``: planning over scores: incremental (PLOI's gamma schedule), one-shot, top-K.
 * ``actions``: Table 9's baselines that score ground actions: GNN action grounding and a

@@ -56,10 +56,11 @@ from ..pddl.model import Atom
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_task
 from ..validate import validate_plan
 from .graphs import ObjectGraph, Vocabulary, disjoint_union, goal_variables, object_graph
+from .inference import damaged_checkpoint
 from .models import PLOIGNN, mlp
 from .planners import GuidedResult, threshold_sets
-from .training import (TrainConfig, damaged_checkpoint, fit, hold_out, one_torch_thread,
-                       read_checkpoint, reproducible, weighted_bce, write_checkpoint)
+from .training import (TrainConfig, fit, hold_out, one_torch_thread, read_checkpoint,
+                       reproducible, weighted_bce, write_checkpoint)
 
 GROUNDING, POLICY = "grounding", "policy"
 KINDS = (GROUNDING, POLICY)

@@ -31,6 +31,10 @@ and are left out; goals contribute their positive atoms.
   stand for it. The network then reads "an egg must be cooled" on every egg. Variable
   nodes are never scored as objects (:func:`is_variable`).
 
+The graph is built once, as numpy arrays (:func:`graph_arrays`); :func:`object_graph` gives
+the same arrays as torch tensors for training, while ``sgkit plan`` scores the arrays
+without importing torch (:mod:`.inference`).
+
 A :class:`Vocabulary` fixes the feature layout: the types and predicates of the domain a
 model was trained on. A model only makes sense on domains with those names, which
 :meth:`Vocabulary.check` enforces with an error that says which names are new.
@@ -38,12 +42,16 @@ model was trained on. A model only makes sense on domains with those names, whic
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
-import torch
+import numpy as np
 
 from ..pddl.model import (And, Atom, Domain, Exists, Forall, Formula, Problem, TypedName,
                           is_variable)
+
+if TYPE_CHECKING:
+    import torch
 
 INIT, GOAL = "init", "goal"
 VARIABLE, CANDIDATE = "variable", f"{GOAL}:candidate"
@@ -123,16 +131,19 @@ class Vocabulary:
 
 @dataclass
 class ObjectGraph:
-    """One problem as tensors; row ``i`` of ``node_features`` is ``objects[i]``.
+    """One problem as arrays; row ``i`` of ``node_features`` is ``objects[i]``.
 
     ``edge_index[:, k]`` is (sender, receiver) of edge ``k`` and ``relations[k]`` names the
     fact behind it as (sender, receiver, predicate); init or goal is in its features.
+    :func:`graph_arrays` builds it with numpy arrays, which ``sgkit plan`` scores as they
+    are (:mod:`.inference`), so torch is never imported just to plan; :func:`object_graph`
+    gives the same graph as torch tensors (:meth:`tensors`), what the networks train on.
     """
 
     objects: list[str]
-    node_features: torch.Tensor          # [N, F] float
-    edge_index: torch.Tensor             # [2, E] long
-    edge_features: torch.Tensor          # [E, D] float
+    node_features: np.ndarray | torch.Tensor       # [N, F] float32
+    edge_index: np.ndarray | torch.Tensor          # [2, E] int64
+    edge_features: np.ndarray | torch.Tensor       # [E, D] float32
     relations: list[tuple[str, str, str]]
     vocabulary: Vocabulary
     spatial: bool = False
@@ -140,6 +151,14 @@ class ObjectGraph:
     @property
     def num_nodes(self) -> int:
         return len(self.objects)
+
+    def tensors(self) -> "ObjectGraph":
+        """The same graph with torch tensors (sharing the arrays' memory)."""
+        import torch      # here, not at the top: sgkit plan builds graphs without torch
+
+        return replace(self, node_features=torch.from_numpy(self.node_features),
+                       edge_index=torch.from_numpy(self.edge_index),
+                       edge_features=torch.from_numpy(self.edge_features))
 
 
 def goal_atoms(formula: Formula, variables: frozenset[str] = frozenset()) -> list[Atom]:
@@ -167,6 +186,12 @@ def goal_variables(formula: Formula) -> list[TypedName]:
 
 def object_graph(domain: Domain, problem: Problem, spatial: bool = False,
                  vocabulary: Vocabulary | None = None) -> ObjectGraph:
+    """The object graph of ``problem`` (Figure 9) as tensors: :func:`graph_arrays`'s."""
+    return graph_arrays(domain, problem, spatial, vocabulary).tensors()
+
+
+def graph_arrays(domain: Domain, problem: Problem, spatial: bool = False,
+                 vocabulary: Vocabulary | None = None) -> ObjectGraph:
     """The object graph of ``problem`` (Figure 9), with spatial attributes if asked (3.2.4).
 
     Nodes are the problem's objects in declaration order, then the domain's constants; edges
@@ -193,19 +218,19 @@ def object_graph(domain: Domain, problem: Problem, spatial: bool = False,
     if variables:
         nodes[len(typed):, vocabulary.node_feature_names(spatial).index(VARIABLE)] = 1.0
     edge_layout = {name: i for i, name in enumerate(vocabulary.edge_feature_names(spatial))}
-    edge_features = torch.zeros(len(edges), len(edge_layout))
+    edge_features = np.zeros((len(edges), len(edge_layout)), np.float32)
     for k, (where, atom) in enumerate(edges):
         slot = CANDIDATE if where == CANDIDATE else f"{where}:{atom.predicate}"
         edge_features[k, edge_layout[slot]] = 1.0
-    edge_index = torch.tensor([[index[a.args[0]] for _, a in edges],
-                               [index[a.args[1]] for _, a in edges]], dtype=torch.long)
+    edge_index = np.array([[index[a.args[0]] for _, a in edges],
+                           [index[a.args[1]] for _, a in edges]], dtype=np.int64)
     if spatial:
         grid = pile_positions(objects, facts[INIT])
         nodes[:, -2:] = grid                                    # pile, height
         for k, (where, _) in enumerate(edges):
             if where == GOAL:
                 sender, receiver = edge_index[:, k]
-                distance = (grid[sender] - grid[receiver]).abs().sum()
+                distance = np.abs(grid[sender] - grid[receiver]).sum()
                 edge_features[k, edge_layout["distance"]] = distance
     relations = [(a.args[0], a.args[1], a.predicate) for _, a in edges]
     return ObjectGraph(objects, nodes, edge_index, edge_features, relations, vocabulary, spatial)
@@ -222,14 +247,14 @@ def candidates(typed: list[TypedName], variables: list[TypedName],
 
 
 def _node_features(typed: list[TypedName], index: dict[str, int], facts: dict[str, list[Atom]],
-                   domain: Domain, vocabulary: Vocabulary, spatial: bool) -> torch.Tensor:
+                   domain: Domain, vocabulary: Vocabulary, spatial: bool) -> np.ndarray:
     """Types with supertypes, unary facts of init and goal, nullary facts on every node.
 
     The two spatial columns, when asked for, are left at 0 for the caller to fill.
     """
     supertypes = domain.supertypes()
     layout = {name: i for i, name in enumerate(vocabulary.node_feature_names(spatial))}
-    nodes = torch.zeros(len(typed), len(layout))
+    nodes = np.zeros((len(typed), len(layout)), np.float32)
     for row, obj in enumerate(typed):
         for type_name in obj.types:
             for ancestor in supertypes[type_name]:
@@ -243,7 +268,7 @@ def _node_features(typed: list[TypedName], index: dict[str, int], facts: dict[st
     return nodes
 
 
-def pile_positions(objects: list[str], init: list[Atom]) -> torch.Tensor:
+def pile_positions(objects: list[str], init: list[Atom]) -> np.ndarray:
     """Each block's (pile, height) in a Blocks initial state; (-1, -1) off the piles.
 
     Piles are numbered in the order of their bottom blocks among ``objects`` and the number
@@ -264,7 +289,7 @@ def pile_positions(objects: list[str], init: list[Atom]) -> torch.Tensor:
         while block is not None and block not in position:
             position[block] = (pile / len(bottoms), height)
             block, height = above.get(block), height + 1
-    return torch.tensor([position.get(o, (-1, -1)) for o in objects], dtype=torch.float32)
+    return np.array([position.get(o, (-1, -1)) for o in objects], dtype=np.float32)
 
 
 def disjoint_union(graphs: list[ObjectGraph]) -> ObjectGraph:
@@ -273,6 +298,8 @@ def disjoint_union(graphs: list[ObjectGraph]) -> ObjectGraph:
     Message passing never crosses between components, so each problem's scores are exactly
     what it would get alone; only the node indices of the edges need shifting.
     """
+    import torch      # here, not at the top: sgkit plan builds graphs without torch
+
     offsets = [0]
     for graph in graphs[:-1]:
         offsets.append(offsets[-1] + graph.num_nodes)

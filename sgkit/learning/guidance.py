@@ -12,7 +12,7 @@ learning adds:
   ``hops`` is its distance in the initial state's object graph (one edge per binary fact,
   such as ``(on b1 b2)``) to the nearest goal object. Blocks near the goal towers score
   high, which is often, not always, where the work is.
-* :func:`model_scorer`: a trained GNN or GAT checkpoint's scores.
+* :func:`model_scorer`: a trained GNN or GAT checkpoint's scores (computed without torch).
 * :func:`label_scorer`: the *oracle*: 1 for the objects of a label set, 0 for the others;
   what a perfect scorer trained on those labels would say.
 * :func:`pruning_scorer`: on scene graphs, Taskography's SCRUB rules as scores: 1 for the
@@ -31,6 +31,7 @@ import networkx as nx
 from ..pddl import Domain, Problem
 from ..pddl.model import And, Exists, Forall, Formula, Imply, Not, Or, goal_objects
 from ..scenegraph.prune import relevant_objects
+from .inference import load_scorer
 
 Scorer = Callable[[Domain, Problem], dict[str, float]]
 
@@ -113,15 +114,13 @@ def model_scorer(path: str, expected: str | None = None) -> Scorer:
     """A trained checkpoint's scores (a GNN or a GAT: the checkpoint knows which).
 
     With ``expected`` ("gnn" or "gat"), a checkpoint of the other network is refused rather
-    than silently run in its place. The training code is imported only here, so the other
-    scorers work without torch.
+    than silently run in its place. The network runs on numpy (:mod:`.inference`): planning
+    never imports torch, whose import alone takes seconds.
     """
-    from .training import TrainedModel
-
-    model = TrainedModel.load(path)
-    if expected is not None and model.config.model != expected:
-        raise ValueError(f"{path}: a '{model.config.model}' checkpoint, not '{expected}' "
-                         f"(use --guidance {model.config.model})")
+    model = load_scorer(path)
+    if expected is not None and model.model != expected:
+        raise ValueError(f"{path}: a '{model.model}' checkpoint, not '{expected}' "
+                         f"(use --guidance {model.model})")
     return model.scores
 
 

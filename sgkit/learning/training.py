@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import glob
-import hashlib
 import math
 import random
 import re
@@ -47,12 +46,12 @@ from ..pddl import Domain, Problem
 from ..pddl.model import is_variable
 from .graphs import (ObjectGraph, Vocabulary, disjoint_union, goal_variables,
                      object_graph)
+from .inference import CHECKPOINT_FORMAT, check_checkpoint, damaged_checkpoint, weights_digest
 from .models import MODELS, make_model
 
 Relation = tuple[str, str, str]                       # (sender, receiver, predicate)
 Example = Union[tuple[Domain, Problem, set[str]],
                 tuple[Domain, Problem, set[str], set[Relation]]]
-CHECKPOINT_FORMAT = "sgkit-object-scorer-1"
 Item = TypeVar("Item")            # what :func:`fit` trains on: a problem's sample(s)
 Batch = TypeVar("Batch")          # ... and what a group of them becomes for the network
 #: The checkpoints shipped with sgkit (``data/models/`` of the repository, with a README
@@ -249,15 +248,6 @@ class TrainedModel:
         return model
 
 
-def weights_digest(state_dict: dict[str, torch.Tensor]) -> str:
-    """SHA-256 over every tensor's name, dtype, shape and bytes, in order."""
-    digest = hashlib.sha256()
-    for name, tensor in state_dict.items():
-        digest.update(f"{name}:{tensor.dtype}:{tuple(tensor.shape)}:".encode())
-        digest.update(tensor.detach().cpu().contiguous().numpy().tobytes())
-    return digest.hexdigest()
-
-
 def write_checkpoint(data: dict, path: str | Path) -> None:
     """``torch.save`` ``data`` (plain data with a ``"state_dict"``) and the digest of its
     weights, creating the folder. Every sgkit checkpoint is written here, so every one can
@@ -271,18 +261,7 @@ def read_checkpoint(path: str | Path, marker: str, kind: str) -> dict:
     """What a checkpoint file holds, or a one-line ValueError naming the file: missing, not
     a torch file, not an sgkit ``kind`` (its ``"format"`` entry is not ``marker``), or
     weights that do not match the digest :func:`write_checkpoint` stored."""
-    data = unpickle_checkpoint(path)
-    found = data.get("format") if isinstance(data, dict) else None
-    if found != marker:
-        raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
-                         + (f"; it is a '{found}' checkpoint)" if found else ")"))
-    if "digest" not in data:
-        raise ValueError(f"{path}: sgkit {kind} without a weights digest (written before "
-                         "sgkit stored one: python scripts/resave_checkpoints.py FILE adds it)")
-    with damaged_checkpoint(path):
-        if weights_digest(data["state_dict"]) != data["digest"]:
-            raise ValueError("its weights do not match their digest")
-    return data
+    return check_checkpoint(unpickle_checkpoint(path), path, marker, kind)
 
 
 def unpickle_checkpoint(path: str | Path) -> object:
@@ -298,17 +277,6 @@ def unpickle_checkpoint(path: str | Path) -> object:
     except Exception as error:     # any unpickling failure means: not a checkpoint
         raise ValueError(f"{path}: not an sgkit checkpoint "
                          f"(torch.load failed with {type(error).__name__})") from None
-
-
-@contextmanager
-def damaged_checkpoint(path: str | Path) -> Iterator[None]:
-    """Missing entries or mismatched weights inside the block become one line naming the
-    file: a checkpoint with the right marker but the wrong contents."""
-    try:
-        yield
-    except (KeyError, TypeError, ValueError, RuntimeError) as error:
-        first_line = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise ValueError(f"{path}: damaged sgkit checkpoint ({first_line})") from None
 
 
 def shipped_model(name: str) -> Path:
