@@ -112,6 +112,7 @@ def scoring_rows(folder: Path) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="runs per case (default 5)")
+    parser.add_argument("--out", type=Path, default=OUT, help=f"the table (default {OUT})")
     args = parser.parse_args(argv)
     load_before = load_average()
     with tempfile.TemporaryDirectory() as folder:
@@ -132,8 +133,8 @@ def main(argv: list[str] | None = None) -> int:
         "pass costs the same whatever the weights): seconds to read the checkpoint and to "
         "build the graph and score it.", "",
         "| domain | objects scored | load s | score s |", "|---|---|---|---|", *scoring, ""]
-    OUT.write_text("\n".join(lines))
-    print(f"wrote {OUT}")
+    args.out.write_text("\n".join(lines))
+    print(f"wrote {args.out}")
     return 0
 
 

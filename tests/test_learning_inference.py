@@ -209,3 +209,16 @@ def test_a_model_of_another_domain_is_refused_in_one_line_exit_2(capsys):
     error = capsys.readouterr().err.strip()
     assert code == 2 and len(error.splitlines()) == 1
     assert "does not match the vocabulary the model was trained on (domain 'blocks')" in error
+
+
+@pytest.mark.slow
+def test_the_startup_benchmark_writes_its_table_and_no_plan_imports_torch(
+        benchmark_script, tmp_path):
+    out = tmp_path / "plan_startup.md"
+    assert benchmark_script("plan_startup").main(["--repeats", "1", "--out", str(out)]) == 0
+    rows = [line for line in out.read_text().splitlines() if line.startswith("| `")]
+    plans = [line for line in rows if line.startswith("| `sgkit plan`")]
+    assert len(plans) == 3 and all(line.endswith("| no |") for line in plans)
+    assert rows[-1].startswith('| `python -c "import torch"`') and rows[-1].endswith("| yes |")
+    assert len([line for line in out.read_text().splitlines()
+                if line.startswith("| taskography")]) == len(taskography.DOMAINS)
