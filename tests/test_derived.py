@@ -315,19 +315,21 @@ def _unified_planning_accepts(domain_file: Path, problem_file: Path, plan: list[
 
 
 IPC_SOLVED = ["airport-adl", "assembly", "miconic-fulladl", "optical-telegraphs",
-              "elevators-sat08-strips",
-              pytest.param("logistics00", marks=pytest.mark.xfail(
-                  raises=PDDLError, strict=True,
-                  reason="(in ?obj ?obj): repeated predicate parameter names, branch 'types'"))]
+              "elevators-sat08-strips", "logistics00"]
 
 
 @pytest.mark.parametrize("name", IPC_SOLVED)
-def test_ipc_problem_is_solved_with_a_plan_both_validators_accept(name):
+def test_ipc_problem_is_solved_with_a_plan_both_validators_accept(name, tmp_path):
     domain_file, problem_file = ipc_files(name)
     domain, problem = load(domain_file, problem_file)
     result = solve(domain, problem, timeout=60)
     assert result.solved, result.reason
     assert validate_plan(domain, problem, result.actions).valid
+    if name == "logistics00":
+        # unified-planning misreads the official `(in ?obj ?obj)` (one parameter); it reads
+        # the domain as sgkit writes it, with the repeated name made distinct.
+        domain_file = tmp_path / "domain.pddl"
+        domain_file.write_text(write_domain(domain))
     if not domain.derived:            # unified-planning's reader has no :derived
         assert _unified_planning_accepts(domain_file, problem_file, result.actions)
 

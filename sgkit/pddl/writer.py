@@ -69,6 +69,19 @@ def _action(a: Action) -> str:
             f"    :effect {effect(a.effect)})")
 
 
+def _declared(parameters: tuple[TypedName, ...]) -> tuple[TypedName, ...]:
+    """A predicate's parameters with repeated names made distinct (``?obj ?obj`` becomes
+    ``?obj ?obj-2``): the names of a declaration mean nothing, and strict readers
+    (unified-planning) refuse repeats that sgkit and Fast Downward accept."""
+    seen: dict[str, int] = {}
+    named = []
+    for p in parameters:
+        seen[p.name] = seen.get(p.name, 0) + 1
+        name = p.name if seen[p.name] == 1 else f"{p.name}-{seen[p.name]}"
+        named.append(TypedName(name, p.types))
+    return tuple(named)
+
+
 def _derived(rule: DerivedRule) -> str:
     head = " ".join([rule.name] + ([typed_list(rule.parameters)] if rule.parameters else []))
     return f"  (:derived ({head})\n    {formula(rule.body)})"
@@ -84,8 +97,9 @@ def write_domain(domain: Domain) -> str:
         lines.append(f"  (:constants {typed_list(domain.constants)})")
     if domain.predicates:
         lines.append("  (:predicates")
-        lines += [f"    ({' '.join([p.name] + ([typed_list(p.parameters)] if p.parameters else []))})"
-                  for p in domain.predicates]
+        for p in domain.predicates:
+            parameters = [typed_list(_declared(p.parameters))] if p.parameters else []
+            lines.append(f"    ({' '.join([p.name] + parameters)})")
         lines[-1] += ")"
     if domain.functions:
         declared = [f"({' '.join([f.name] + ([typed_list(f.parameters)] if f.parameters else []))})"
