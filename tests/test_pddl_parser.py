@@ -249,7 +249,13 @@ def test_a_declaration_may_repeat_a_parameter_name_with_a_warning():
     assert domain.predicate("in").arity == 2
     assert parser.warnings == ["lift.pddl:2:36: warning: repeated name '?obj' in the "
                                "parameters of 'in' (a declaration only counts its arguments)"]
-    assert parse_domain(write_domain(domain)) == domain
+    # Written back, the repeated name is made distinct (strict readers refuse it); the
+    # declaration keeps its arity and types, and everything else round-trips.
+    written = parse_domain(write_domain(domain))
+    assert "(in ?obj ?obj-2)" in write_domain(domain)
+    assert ([p.types for p in written.predicate("in").parameters]
+            == [p.types for p in domain.predicate("in").parameters])
+    assert written.actions == domain.actions and written.types == domain.types
     problem = parse_problem("""(define (problem p) (:domain lift) (:objects b t l)
         (:init (box b) (at b l) (at t l)) (:goal (in b t)))""", domain)
     assert ground(domain, problem).operators
