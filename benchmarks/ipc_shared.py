@@ -15,6 +15,7 @@ import argparse
 import json
 import subprocess
 import sys
+import tempfile
 import time
 import warnings
 from datetime import datetime, timezone
@@ -22,6 +23,7 @@ from pathlib import Path
 
 from sgkit.bench.runner import load_average, machine
 from sgkit.domains.pddlgym import load
+from sgkit.pddl import write_domain
 from sgkit.validate import validate_plan
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -51,6 +53,9 @@ def run(command: list[str], limit: float) -> tuple[int | None, str, float]:
 
 
 def unified_planning_verdict(domain: Path, problem: Path, plan: list[str]) -> str:
+    """unified-planning's verdict on the plan, reading the domain as sgkit writes it: its
+    reader misreads a declaration with a repeated name (logistics00's ``(in ?obj ?obj)``),
+    which sgkit writes with distinct names."""
     from unified_planning.engines import SequentialPlanValidator
     from unified_planning.engines.results import ValidationResultStatus
     from unified_planning.io import PDDLReader
@@ -60,9 +65,11 @@ def unified_planning_verdict(domain: Path, problem: Path, plan: list[str]) -> st
     env.credits_stream = None
     env.error_used_name = False
     reader = PDDLReader(env)
-    with warnings.catch_warnings():
+    with tempfile.TemporaryDirectory() as folder, warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        parsed = reader.parse_problem(str(domain), str(problem))
+        written = Path(folder) / "domain.pddl"
+        written.write_text(write_domain(load(domain, problem)[0]))
+        parsed = reader.parse_problem(str(written), str(problem))
         validator = SequentialPlanValidator(environment=env)
         validator.skip_checks = True
         result = validator.validate(parsed, reader.parse_plan_string(parsed, "\n".join(plan)))
