@@ -50,7 +50,11 @@ def train_domain(name: str) -> dict:
     """Label, train and save the checkpoint of one domain; its figures."""
     suite = taskography_suite(name)
     start = time.perf_counter()
-    labelled = examples(suite.domain, suite.train, "pruned-plan", agenda=True)
+    # A lifted goal ("some clock on some couch") makes SCRUB keep every item of its classes,
+    # and a few such problems are not labelled within the limit: they are left out (the
+    # "problems" column says how many were used).
+    labelled = examples(suite.domain, suite.train, "pruned-plan", skip_unlabelled=True,
+                        agenda=True, timeout=60)
     labelled_at = time.perf_counter()
     model = train(labelled, CONFIG)
     path = MODELS_DIR / f"ploi-{name}.pt"

@@ -11,6 +11,7 @@ import pytest
 
 from sgkit.bench import reports, thesis_numbers
 from sgkit.bench.cli import bench_report_command, bench_run_command
+from sgkit.bench.page import planner_line
 from sgkit.bench.planners import PLANNERS, domain_model
 from sgkit.bench.tasks import taskography_tasks
 from sgkit.domains import taskography
@@ -87,6 +88,7 @@ def test_guided_planners_run_where_a_checkpoint_ships_for_the_domain():
                                                     Path("p.pddl"))
     assert command[-6:] == ["--guidance", "gnn", "--model", str(domain_model(domain)),
                             "--mode", "hierarchical"]
+    assert "--model MODEL --mode agenda" in planner_line("ploi-agenda")     # the report's line
 
 
 @pytest.mark.parametrize("name", taskography.DOMAINS)

@@ -178,7 +178,8 @@ class SgkitGuided(Sgkit):
     mode: str = "incremental"
 
     def command(self, domain: Path, problem: Path) -> list[str]:
-        model = domain_model(parse_domain_file(domain))
+        # A report shows the command on the placeholders DOMAIN and PROBLEM: MODEL then.
+        model = domain_model(parse_domain_file(domain)) if domain.is_file() else "MODEL"
         return super().command(domain, problem) + ["--guidance", "gnn", "--model", str(model),
                                                    "--mode", self.mode]
 
