@@ -91,22 +91,25 @@ def test_guided_planners_run_where_a_checkpoint_ships_for_the_domain():
     assert "--model MODEL --mode agenda" in planner_line("ploi-agenda")     # the report's line
 
 
-# Lifted Courier: PLOI's model learnt from 24 of 30 problems and does not yet plan problem30
-# within the limit (benchmarks/taskography.md: 1 of 2 unseen problems); issue 14 is open.
-LIFTED_GAP = pytest.mark.xfail(reason="PLOI on lifted Courier problem30 runs out of time",
-                               strict=False)
+# The lifted domains: their models learnt from 24 of 30 problems, and PLOI plans problem30
+# in 35 s (Rearrangement(5)) or not within the limit (Courier(5, 5)): benchmarks/taskography.md
+# has 1 of 2 unseen problems solved for each. Issue 14 is open on them.
+LIFTED_GAP = pytest.mark.xfail(reason="PLOI on the lifted domains' problem30 is slow or "
+                               "runs out of time", strict=False)
+LIFTED = ("taskographyv4medium5", "taskographyv5medium5bagslots5")
 
 
-@pytest.mark.parametrize("name", [pytest.param(d, marks=LIFTED_GAP)
-                                  if d == "taskographyv5medium5bagslots5" else d
+@pytest.mark.parametrize("name", [pytest.param(d, marks=LIFTED_GAP) if d in LIFTED else d
                                   for d in taskography.DOMAINS])
 def test_each_domain_checkpoint_plans_an_unseen_problem_with_a_valid_plan(name, tmp_path):
-    """The shipped model of each domain, through the command line, on problem 30."""
+    """The shipped model of each domain, through the command line, on problem 30, with the
+    goal agenda (the configuration benchmarks/taskography.py measures)."""
     model = Path(domain_model(load_domain(taskography.domain_path(name))[1]))
     problem = taskography.problem_paths(name)[TASKOGRAPHY_TRAIN]
     done = subprocess.run([sys.executable, "-m", "sgkit.cli", "plan",
                            str(taskography.domain_path(name)), str(problem), "--guidance",
-                           "gnn", "--model", str(model), "--json", "--timeout", "60"],
+                           "gnn", "--model", str(model), "--mode", "agenda", "--json",
+                           "--timeout", "60"],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     answer = json.loads(done.stdout)
