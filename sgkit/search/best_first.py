@@ -149,6 +149,17 @@ def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
     return stats.result("unsolvable")
 
 
+def pop_new_state(task: Task, frontier, parents: dict) -> tuple | None:
+    """Lazy search's step: take ``(parent, op)`` entries off ``frontier`` until one leads to
+    a state not in ``parents``; ``(parent, op, state)``, or None once the frontier is empty."""
+    while frontier:
+        _, (parent, op) = frontier.pop()
+        state = task.apply(op, parent)
+        if state not in parents:
+            return parent, op, state
+    return None
+
+
 def lazy_greedy_best_first(task: Task, heuristic: Heuristic | None = None,
                            budget: Budget | None = None, boost: int = 1000) -> PlanResult:
     """Lazy greedy best-first search with preferred operators (deferred evaluation).
@@ -187,14 +198,10 @@ def lazy_greedy_best_first(task: Task, heuristic: Heuristic | None = None,
                           [entry for entry in successors if entry[1] in preferred_ops])
             stats.generated += len(successors)
             stats.frontier(len(frontier))
-        # Take entries off the queue until one leads to a state not seen before.
-        while True:
-            if not frontier:
-                return stats.result("unsolvable")
-            _, (parent, op) = frontier.pop()
-            state = task.apply(op, parent)
-            if state not in parents:
-                break
+        popped = pop_new_state(task, frontier, parents)
+        if popped is None:
+            return stats.result("unsolvable")
+        parent, op, state = popped
         parents[state] = (parent, op)
         if task.is_goal(state):
             return stats.result("solved", extract_plan(parents, state))

@@ -44,6 +44,7 @@ from math import inf
 from ..grounding.task import Operator, Task
 from ..heuristics.landmarks import LandmarkCount
 from ..heuristics.relaxation import HFF
+from .best_first import pop_new_state
 from .common import SearchStats, extract_plan
 from .open_list import AlternatingOpenList
 from .result import Budget, PlanResult
@@ -96,14 +97,10 @@ def lama(task: Task, budget: Budget | None = None, boost: int = 1000,
                           [(state, op) for op in applicable if op in preferred])
             stats.generated += len(applicable)
             stats.frontier(len(frontier))
-        # Take entries off the queue until one leads to a state not seen before.
-        while True:
-            if not frontier:
-                return stats.result("unsolvable")
-            _, (parent, op) = frontier.pop()
-            state = task.apply(op, parent)
-            if state not in parents:
-                break
+        popped = pop_new_state(task, frontier, parents)
+        if popped is None:
+            return stats.result("unsolvable")
+        parent, op, state = popped
         parents[state] = (parent, op)
         if task.is_goal(state):
             return stats.result("solved", extract_plan(parents, state))
