@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import shlex
 import sys
+from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
 
@@ -83,6 +84,36 @@ def tasks_table(df: pd.DataFrame) -> pd.DataFrame:
     return table
 
 
+def header(df: pd.DataFrame, sessions: list[Record], title: str, made_by: str, unit: str,
+           group: str, replayed: str = "", notes: Sequence[str] = ()) -> list[str]:
+    """The top of a report page: the title, what it was written from, and how the numbers
+    were made (the runs, the limits, the versions, every planner's command line, then
+    ``notes``), ending with the count of ``unit`` (tasks, problems) by ``group`` and split.
+    ``replayed`` says on what the plans were validated."""
+    planners = list(dict.fromkeys(df["planner"]))
+    return [
+        f"# {title}",
+        "",
+        f"Written by `{made_by}` on {datetime.now():%Y-%m-%d %H:%M} from "
+        f"{len(df)} results ({df['task'].nunique()} {unit} x {len(planners)} planners).",
+        "",
+        "## How these numbers were made",
+        "",
+        *session_lines(sessions),
+        f"- Limits per run: {df['timeout'].max():g} s wall-clock, "
+        f"{df['memory_mb'].max()} MB address space; every plan replayed by `sgkit.validate`"
+        f"{replayed}.",
+        f"- Versions: {versions(df)}",
+        "- Planners (each run as a whole process, in a fresh folder):",
+        *[f"  {planner_line(p)}" for p in planners],
+        *notes,
+        "",
+        f"{unit.capitalize()} by {group} and split:",
+        "",
+        reports.markdown(tasks_table(df)),
+    ]
+
+
 def render(records: list[Record], sessions: list[Record], figures: dict[str, str],
            title: str, ablate: str | None = None, made_by: str = "sgkit bench report") -> str:
     """The report page; ``figures`` maps figure names to paths relative to the page."""
@@ -92,24 +123,8 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
     md = reports.markdown
     published = reports.thesis_completion
     sections = [
-        f"# {title}",
-        "",
-        f"Written by `{made_by}` on {datetime.now():%Y-%m-%d %H:%M} from "
-        f"{len(df)} results ({df['task'].nunique()} tasks x {len(planners)} planners).",
-        "",
-        "## How these numbers were made",
-        "",
-        *session_lines(sessions),
-        f"- Limits per run: {df['timeout'].max():g} s wall-clock, "
-        f"{df['memory_mb'].max()} MB address space; every plan replayed by `sgkit.validate`.",
-        f"- Versions: {versions(df)}",
-        "- Planners (each run as a whole process, in a fresh folder):",
-        *[f"  {planner_line(p)}" for p in planners],
-        *absent_lines(planners),
-        "",
-        "Tasks by task type and split:",
-        "",
-        md(tasks_table(df)),
+        *header(df, sessions, title, made_by, "tasks", "task type",
+                notes=absent_lines(planners)),
         "",
         "Times are *end to end*: wall-clock around the planner's process (interpreter "
         "start-up, parsing, grounding or translation, search), means over solved tasks. "
@@ -186,28 +201,11 @@ def render_taskography(records: list[Record], sessions: list[Record], figures: d
                        title: str, made_by: str = "sgkit bench report") -> str:
     """The report page of a Taskography store: per domain, ours beside the published."""
     df = reports.results_frame(records)
-    planners = list(dict.fromkeys(df["planner"]))
     md = reports.markdown
     domains = list(dict.fromkeys(df["task_type"]))
     sections = [
-        f"# {title}",
-        "",
-        f"Written by `{made_by}` on {datetime.now():%Y-%m-%d %H:%M} from "
-        f"{len(df)} results ({df['task'].nunique()} problems x {len(planners)} planners).",
-        "",
-        "## How these numbers were made",
-        "",
-        *session_lines(sessions),
-        f"- Limits per run: {df['timeout'].max():g} s wall-clock, "
-        f"{df['memory_mb'].max()} MB address space; every plan replayed by `sgkit.validate` "
-        "on the full problem.",
-        f"- Versions: {versions(df)}",
-        "- Planners (each run as a whole process, in a fresh folder):",
-        *[f"  {planner_line(p)}" for p in planners],
-        "",
-        "Problems by domain and split:",
-        "",
-        md(tasks_table(df)),
+        *header(df, sessions, title, made_by, "problems", "domain",
+                replayed=" on the full problem"),
         "",
         "## Success rate and mean time (s) per domain",
         "",
