@@ -3,11 +3,11 @@
 Thesis 4.2.2 trains object scorers on 40 Blocks problems of 10-15 blocks and tests them on
 10 problems of 15-55 (here :func:`sgkit.learning.suites.blocks_suite` ``("b")``). Its rows,
 all run here on the same problems under the same time limit
-(:func:`sgkit.learning.experiments.run`), every plan validated on the full problem:
+(:func:`sgkit.bench.experiments.run`), every plan validated on the full problem:
 
 * plain planners on the full problem, the thesis's FD column: sgkit's own (lazy greedy
   best-first, h_FF) and Fast Downward with the same search (``plain FD``,
-  :func:`sgkit.learning.experiments.peer`; left out where Fast Downward is not installed);
+  :func:`sgkit.bench.experiments.peer`; left out where Fast Downward is not installed);
 * random guidance and K-NN guidance with PLOI's incremental planner (thesis 3.2.1, Table 9);
 * the two action baselines of :mod:`sgkit.learning.actions`: a policy cloned from plans,
   followed without search (POLICY), and GNN action grounding, which searches with the
@@ -59,10 +59,10 @@ import pandas as pd
 import torch
 from tqdm import tqdm
 
-from sgkit.bench import reports
+from sgkit.bench import experiments, reports, thesis_numbers
 from sgkit.bench.reports import cell
 from sgkit.bench.runner import machine
-from sgkit.learning import actions, experiments, labels, thesis_numbers
+from sgkit.learning import actions, labels
 from sgkit.learning.actions import ActionModel
 from sgkit.learning.graphs import goal_atoms
 from sgkit.learning.guidance import knn_scorer, random_scorer
@@ -295,7 +295,7 @@ def methods(models: dict[str, TrainedModel | ActionModel], gamma: float,
 def measure(chosen: dict[str, experiments.Method], data: Suite, timeout: float,
             repeats: int) -> pd.DataFrame:
     """Every method on every test problem ``repeats`` times (each time interleaved, see
-    :func:`sgkit.learning.experiments.run`); per method and problem, the run of median time.
+    :func:`sgkit.bench.experiments.run`); per method and problem, the run of median time.
 
     The machine is shared, and one run of a 0.1 s planner can take ten times that when
     another process wakes up; the median of three keeps one such hiccup out of the tables.

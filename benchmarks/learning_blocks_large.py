@@ -4,7 +4,7 @@ Thesis 4.2.1 trains PLOI's GNN on 40 Blocks problems and tests it on 10 problems
 a hundred blocks, goals over 20-25 of them (here :func:`sgkit.learning.suites.blocks_suite`
 ``("a")``: train 17-25 blocks, test 110-155). Three experiments, each on the same test
 problems under the same time limit, every plan validated on the full problem
-(:mod:`sgkit.learning.experiments`):
+(:mod:`sgkit.bench.experiments`):
 
 * **Table 7**: time per problem of the plain planner on the full problem, of random guidance
   (uniform scores, PLOI's incremental planner: objects join in random order) and of PLOI
@@ -76,10 +76,9 @@ matplotlib.use("Agg")                       # files only, no display
 import pandas as pd  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from sgkit.bench import reports  # noqa: E402
+from sgkit.bench import experiments, reports, thesis_numbers  # noqa: E402
 from sgkit.bench.runner import machine  # noqa: E402
 from sgkit.domains.blocks import generate  # noqa: E402
-from sgkit.learning import experiments, thesis_numbers  # noqa: E402
 from sgkit.learning.guidance import Scorer, label_scorer, random_scorer  # noqa: E402
 from sgkit.learning.labels import (THESIS_PROBLEM_SIZE, plan_objects,  # noqa: E402
                                    sufficient_objects, top_share_target)

@@ -58,7 +58,7 @@ from sgkit.bench import reports  # noqa: E402
 from sgkit.bench.runner import machine  # noqa: E402
 from sgkit.domains import house, sgplan  # noqa: E402
 from sgkit.domains.house.tasks import house_name, house_seed, shared_house, targets  # noqa: E402
-from sgkit.learning import experiments  # noqa: E402
+from sgkit.bench import experiments  # noqa: E402
 from sgkit.learning.guidance import knn_scorer, pruning_scorer, random_scorer  # noqa: E402
 from sgkit.learning.labels import plan_objects, pruned_plan_objects  # noqa: E402
 from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402

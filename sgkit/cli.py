@@ -98,11 +98,13 @@ def _plan(args: argparse.Namespace) -> int:
             extra = {"operators_used": result.operators_used,
                      "operators_total": result.operators_total}
         else:                              # PLOI-style planning over object scores
-            from .learning.planners import guided_plan
+            from .learning.planners import GuideOptions, guided_plan
 
+            options = GuideOptions(gamma=args.gamma, threshold=args.gamma, k=args.k,  # --gamma
+                                   timeout=args.timeout, strategy=args.search,
+                                   heuristic=args.heuristic, node_limit=args.node_limit)
             result = guided_plan(domain, problem, args.guidance, args.model, args.mode,
-                                 args.gamma, args.k, args.seed, args.timeout, args.search,
-                                 args.heuristic, args.node_limit)
+                                 args.seed, options)
         extra |= {"objects_used": result.objects_used, "objects_total": result.objects_total,
                   "iterations": result.iterations, "inference_time": result.inference_time}
     total = time.perf_counter() - start

@@ -460,7 +460,7 @@ def test_ploi_checker_fails_a_loop_that_does_not_validate_on_the_full_problem():
 def test_ploi_checkers_refuse_sgkits_own_ploi():
     from sgkit.learning.labels import sufficient_objects
     from sgkit.learning.planners import incremental
-    loop = check_incremental(lambda d, p, s, g: (incremental(d, p, s, g).actions, []))
+    loop = check_incremental(lambda d, p, s, g: (incremental(d, p, s, gamma=g).actions, []))
     assert all(c.got == "refused: it calls sgkit.learning.planners.incremental" for c in loop.cases)
     labels = check_sufficient(lambda d, p, order: sufficient_objects(d, p))
     assert not any(case.passed for case in labels.cases)

@@ -200,7 +200,7 @@ def solved_on(domain, problem, keep):
     return None
 
 def incremental_plan(domain, problem, scores, gamma):
-    return incremental(domain, problem, scores, gamma).actions, []
+    return incremental(domain, problem, scores, gamma=gamma).actions, []
 """
 
 TRUSTING_LOOP = """def solved_on(domain, problem, keep):

@@ -1,4 +1,4 @@
-"""sgkit.learning.experiments: methods side by side, and the thesis's summary columns."""
+"""sgkit.bench.experiments: methods side by side, and the thesis's summary columns."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import sys
 import pytest
 
 from sgkit.bench.planners import Command
-from sgkit.bench.runner import solve_with_peer
+from sgkit.bench.runner import PeerResult, solve_with_peer
 from sgkit.domains.blocks import blocks_domain, generate
-from sgkit.learning import experiments
+from sgkit.bench import experiments
 from sgkit.learning.guidance import knn_scorer, label_scorer
 from sgkit.learning.labels import plan_objects
 from sgkit.learning.planners import incremental
@@ -57,7 +57,7 @@ def test_fast_downward_as_a_row_and_as_ploi_s_planner(problems):
     domain, problem = blocks_domain(), problems[0]
     fd = experiments.peer("fd-classic")
     plain = fd(domain, problem, 60)
-    assert plain.solved and plain.steps and plain.actions == plain.steps
+    assert isinstance(plain, PeerResult) and plain.solved and plain.actions
     assert validate_plan(domain, problem, plain.actions).valid
     labels = plan_objects(domain, problem)
     guided = experiments.guided(label_scorer(labels), "incremental", solver=fd)(

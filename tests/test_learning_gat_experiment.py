@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from sgkit.learning import experiments
+from sgkit.bench import experiments
 from sgkit.learning.suites import blocks_suite
 from sgkit.learning.training import MODELS_DIR, TrainedModel, shipped_model
 

@@ -220,8 +220,8 @@ def test_timeout_stops_the_incremental_planner():
 @pytest.mark.parametrize("mode", ["incremental", "one-shot", "top-k"])
 def test_guided_plan_reports_what_guidance_did(mode):
     problem = generate(30, 8, seed=2)
-    result = guided_plan(DOMAIN, problem, "knn", None, mode, gamma=0.9, k=30, seed=0,
-                         timeout=60)
+    result = guided_plan(DOMAIN, problem, "knn", None, mode, gamma=0.9, threshold=0.9, k=30,
+                         seed=0, timeout=60)
     assert result.objects_total == 30
     assert 0 < result.objects_used <= 30
     assert result.iterations >= 1

@@ -12,7 +12,7 @@ from dataclasses import replace
 import pytest
 
 from sgkit.domains import house, sgplan
-from sgkit.learning import experiments
+from sgkit.bench import experiments
 from sgkit.learning.guidance import knn_scorer, label_scorer, pruning_scorer
 from sgkit.learning.planners import agenda, goal_agenda, hierarchical, incremental
 from sgkit.learning.training import TrainedModel, shipped_model

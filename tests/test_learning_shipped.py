@@ -39,7 +39,7 @@ def manyblocks(pddlgym_dir):
 
 def evaluate(model: TrainedModel, suite) -> list:
     """PLOI (incremental, gamma 0.9) with ``model`` on every test problem of ``suite``."""
-    return [incremental(suite.domain, problem, model.scores(suite.domain, problem), 0.9,
+    return [incremental(suite.domain, problem, model.scores(suite.domain, problem), gamma=0.9,
                         timeout=60.0)
             for problem in suite.test]
 
@@ -73,7 +73,7 @@ def test_shipped_manyblockssmallpiles_model_plans_a_test_problem(script, manyblo
     problem = min(manyblocks.test, key=lambda p: len(p.objects))      # problem47
     assert (problem.name, len(problem.objects)) == ("manyblockssmallpiles-problem47", 112)
     result = incremental(manyblocks.domain, problem,
-                         model.scores(manyblocks.domain, problem), 0.9, timeout=60.0)
+                         model.scores(manyblocks.domain, problem), gamma=0.9, timeout=60.0)
     assert result.solved
     assert validate_plan(manyblocks.domain, problem, result.actions).valid
     assert result.objects_used < len(problem.objects) / 2

@@ -331,7 +331,7 @@ def test_grouped_bars_aggregate_each_category_and_group():
 
 
 def learning_rows() -> pd.DataFrame:
-    """Runs as sgkit.learning.experiments.run writes them: two problems, top-K and Table 7."""
+    """Runs as sgkit.bench.experiments.run writes them: two problems, top-K and Table 7."""
     rows = []
     for problem, size in (("p1", 120), ("p2", 130)):
         for k, gnn, rand in ((25, False, False), (55, True, False)):

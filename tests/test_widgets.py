@@ -361,5 +361,5 @@ def test_gamma_explorer_lists_plois_attempts_for_the_chosen_gamma():
     assert f"after {len(slow.attempts)} attempts" in explorer.summary.value
     assert explorer.table.value.count("<tr>") == len(slow.attempts) + 1
     explorer.gamma.value = 0.3                          # moving the slider replans
-    assert explorer.result.attempts == incremental(blocks_domain(), problem, scores, 0.3).attempts
+    assert explorer.result.attempts == incremental(blocks_domain(), problem, scores, gamma=0.3).attempts
     assert len(explorer.result.attempts) < len(slow.attempts)

@@ -63,7 +63,7 @@ def blocks_cases(seed: int) -> list[tuple[str, Problem, dict[str, float]]]:
 def _check_loop(report: Report, name: str, student: Incremental, problem: Problem,
                 scores: dict[str, float], gamma: float) -> None:
     domain = blocks_domain()
-    expected = incremental(domain, problem, scores, gamma)
+    expected = incremental(domain, problem, scores, gamma=gamma)
     counts = [objects for _, objects, _ in expected.attempts]
     wanted = f"a valid plan after attempts keeping {counts} objects"
     out, error = attempt(lambda: student(domain, problem, dict(scores), gamma), sgkit_ploi())

@@ -1,4 +1,7 @@
-"""The SGPlan benchmark harness: thesis 4.1's experiment, rerunnable on a laptop or a cluster.
+"""The experiment harness: thesis 4.1's benchmark and 4.2's learning tables, rerunnable.
+
+It sits above :mod:`sgkit.learning` and :mod:`sgkit.search` (and below :mod:`sgkit.viz`,
+which draws its figures): it measures the planners they define, and they never import it.
 
 Thesis section 4.1 (Tables 5, 6, 12, 13; Figures 17, 18, 21, 22) benchmarks classical
 planners on SGPlan's 7080 tasks with a 10 s limit: task completion, plan time and length,
@@ -9,12 +12,16 @@ Fast Downward side by side, one module per part of the job:
 * ``tasks``: the tasks of a task folder, filters and a stratified sample;
 * ``harm``: the do-no-harm constraints plans are judged by on SGPlan;
 * ``runner``: one planner on one task in an isolated, time- and memory-limited process,
-  its plan validated; many runs over a process pool, into
+  its plan validated (a :class:`~.runner.PeerResult`, when the task is in memory); many
+  runs over a process pool, into
 * ``store``: the append-only results file that resumes after any interruption;
 * ``cluster``: the same runs through Dask distributed;
 * ``reports`` and ``plots``: the thesis's tables (pandas) and figures (matplotlib), with
-  the thesis's numbers (``thesis_numbers``) beside ours; ``page`` writes them as one
-  Markdown report;
+  the thesis's numbers (``thesis_numbers``, sections 4.1 and 4.2) beside ours; ``page``
+  writes them as one Markdown report;
+* ``experiments``: thesis 4.2's methods (the plain planner, a peer, PLOI and the guided
+  planners of :mod:`sgkit.learning.planners`, SCRUB) side by side on test problems, and the
+  thesis's summary columns;
 * ``cli``: ``sgkit bench run`` and ``sgkit bench report``.
 
 In a notebook::

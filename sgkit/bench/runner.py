@@ -36,7 +36,7 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import datetime
 from functools import cache
 from pathlib import Path
@@ -49,7 +49,6 @@ from ..domains.sgplan import well_posed
 from ..errors import PDDLError
 from ..pddl import Domain, Problem, load_problem
 from ..pddl.writer import write_domain, write_problem
-from ..search.result import PlanResult
 from ..validate import parse_plan, validate_plan
 from .harm import sgplan_constraints
 from .planners import Answer, Finished, Planner
@@ -193,16 +192,43 @@ def record(run: Run, answer: Answer, wall: float) -> Record:
 
 # --- a peer on a problem in memory --------------------------------------------------------
 
+@dataclass
+class PeerResult:
+    """A peer planner's outcome on a problem in memory (:func:`solve_with_peer`).
+
+    sgkit never grounds the task a peer plans, so the plan is text: ``actions`` are its
+    steps as ``(action arg ...)`` strings, already validated on the problem, and ``cost``
+    is the validator's. ``reason`` is a :class:`~.planners.Answer`'s, or ``"invalid"``
+    for a plan the validator rejects. ``search_time`` is the whole run (the peer's parsing
+    and translation included) and ``expanded`` the expansions the peer reports. It reads
+    like a :class:`~sgkit.search.result.PlanResult`, so a peer can be the planner of a
+    guided method (:mod:`sgkit.learning.planners`' ``solver``); the counters a peer does not
+    report (generated, evaluated, grounding time, frontier) read 0.
+    """
+
+    solved: bool
+    reason: str
+    actions: list[str] = field(default_factory=list)
+    cost: float = 0.0
+    search_time: float = 0.0
+    expanded: int = 0
+    generated = evaluated = peak_frontier = 0
+    ground_time = 0.0
+
+    @property
+    def length(self) -> int:
+        return len(self.actions)
+
+
 def solve_with_peer(planner: Planner, domain: Domain, problem: Problem,
                     timeout: float | None = DEFAULT_TIMEOUT,
-                    memory_mb: int = DEFAULT_MEMORY_MB) -> PlanResult:
+                    memory_mb: int = DEFAULT_MEMORY_MB) -> PeerResult:
     """Run ``planner`` on a parsed problem (a reduced one, say), isolated and limited as
     :func:`run_one` runs it on files, and validate its plan on ``problem``.
 
     The PDDL is written to a temporary folder. The result's ``search_time`` is the whole
     run, the peer's parsing and translation included (as ``wall_time`` in the benchmark
-    store), and its plan comes back as text, in ``steps``. A plan the validator rejects is
-    ``"invalid"``, not solved.
+    store). A plan the validator rejects is ``"invalid"``, not solved.
     """
     if reason := planner.missing():
         raise RuntimeError(f"{planner.name} cannot run here: {reason}")
@@ -212,8 +238,7 @@ def solve_with_peer(planner: Planner, domain: Domain, problem: Problem,
         (folder / "problem.pddl").write_text(write_problem(problem))
         answer, wall = ask(planner, folder / "domain.pddl", folder / "problem.pddl", folder,
                            3600.0 if timeout is None else timeout, memory_mb)
-    result = PlanResult(False, reason=answer.reason, search_time=wall,
-                        expanded=answer.expansions or 0)
+    result = PeerResult(False, answer.reason, search_time=wall, expanded=answer.expansions or 0)
     if answer.plan is None:
         return result
     try:
@@ -221,10 +246,11 @@ def solve_with_peer(planner: Planner, domain: Domain, problem: Problem,
     except PDDLError:
         result.reason = "invalid"
         return result
-    if not validate_plan(domain, problem, steps).valid:
+    report = validate_plan(domain, problem, steps)
+    if not report.valid:
         result.reason = "invalid"
         return result
-    result.solved, result.steps = answer.reason == "solved", steps
+    result.solved, result.actions, result.cost = answer.reason == "solved", steps, report.cost
     return result
 
 

@@ -18,10 +18,12 @@ attributes. The package, one idea per module:
 * ``planners``: planning over scores: incremental (PLOI's gamma schedule), one-shot, top-K.
 * ``actions``: Table 9's baselines that score ground actions: GNN action grounding and a
   policy cloned from plans.
-* ``experiments``: methods side by side on test problems, the thesis's summary columns, and
-  peer planners (Fast Downward) as rows or as PLOI's inner planner.
 * ``layers``: GCN, R-GCN, GAT and message passing written out, for notebook 06.
 * ``suites``: the Blocks train/test suites of the thesis's experiments, PDDLGym folders
   and the imported Taskography domains (first 30 train problems to learn, 10 to test).
-* ``thesis_numbers``: the thesis's published Tables 7-11, printed beside ours.
+
+Running these planners side by side on test problems, with peer planners (Fast Downward)
+as rows or as PLOI's inner planner, is the experiment harness's job
+(:mod:`sgkit.bench.experiments`, a layer above this package, which never imports it); the
+thesis's published Tables 7-11 are in :mod:`sgkit.bench.thesis_numbers`.
 """

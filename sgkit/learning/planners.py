@@ -31,10 +31,14 @@ always kept; in a house, so are the doors on the way to every kept room
 (:func:`support_closure`, which reads the scene graph out of the init facts as
 :mod:`sgkit.scenegraph.prune` does).
 
-Reduced problems are planned by sgkit's planner (``strategy``, ``heuristic``), or by any
-``solver`` given to :func:`incremental`, :func:`one_shot` or :func:`top_k`: a function
-``(domain, problem, timeout) -> PlanResult`` such as a peer planner run through
-:func:`sgkit.bench.runner.solve_with_peer`. The thesis ran PLOI over Fast Downward.
+Every planner takes one :class:`GuideOptions` (keywords replace its fields, for a
+notebook's convenience): the schedule (``gamma``, ``threshold``, ``k``), the time limit of
+the whole run (spent through one :class:`~sgkit.search.result.Budget` over all attempts)
+and what plans the reduced problems: sgkit's planner (``strategy``, ``heuristic``,
+``node_limit``) or any ``solver``, a function ``(domain, problem, timeout) -> Attempt`` such
+as a peer planner run by the experiment harness (:func:`sgkit.bench.experiments.peer`; the
+thesis ran PLOI over Fast Downward). This package never imports the harness: a solver is
+anything that reads like a :class:`PlanResult` (:class:`Attempt`).
 
 :func:`guided_plan` does everything from a guidance name, as ``sgkit plan --guidance``.
 """
@@ -45,6 +49,7 @@ import math
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
+from typing import Protocol
 
 from ..errors import PDDLError
 from ..grounding.task import Operator
@@ -52,20 +57,76 @@ from ..pddl import Domain, Problem
 from ..pddl.model import And, Atom, Formula, Not, goal_objects, is_variable
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve
 from ..scenegraph import SceneGraph, prune
-from ..search.result import PlanResult
+from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
 
 Closure = Callable[[set[str]], set[str]]
-Solver = Callable[[Domain, Problem, float | None], PlanResult]   # (domain, problem, timeout)
 MODES = ("incremental", "one-shot", "top-k", "hierarchical", "agenda")
+COUNTERS = ("expanded", "generated", "evaluated", "search_time", "ground_time")
+
+
+class Attempt(Protocol):
+    """What planning a reduced problem returns: a :class:`PlanResult`, or an external
+    planner's result that reads like one (:class:`sgkit.bench.runner.PeerResult`, whose plan
+    is text only)."""
+
+    solved: bool
+    reason: str
+    expanded: int
+    generated: int
+    evaluated: int
+    search_time: float
+    ground_time: float
+    peak_frontier: int
+
+    @property
+    def actions(self) -> list[str]: ...
+
+
+Solver = Callable[[Domain, Problem, float | None], Attempt]     # (domain, problem, timeout)
+
+
+@dataclass(frozen=True)
+class GuideOptions:
+    """How the guided planners of this module plan, in one object.
+
+    ``gamma`` is the decay of the incremental schedule (thresholds ``gamma ** k``: the
+    incremental, hierarchical and agenda planners), ``threshold`` the one-shot planner's
+    score threshold and ``k`` the top-K planner's object count. ``timeout`` is in seconds
+    for the whole run, every attempt (and, in :func:`guided_plan`, the scoring) included.
+    Reduced problems are planned by ``solver`` if given, else by sgkit's planner with
+    ``strategy``, ``heuristic`` and a ``node_limit`` per attempt. ``scene`` gives the
+    hierarchical planner its rooms.
+    """
+
+    gamma: float = 0.9
+    threshold: float = 0.5
+    k: int = 50
+    timeout: float | None = None
+    strategy: str = DEFAULT_SEARCH
+    heuristic: str = DEFAULT_HEURISTIC
+    node_limit: int | None = None
+    solver: Solver | None = None
+    scene: SceneGraph | None = None
+
+    def within(self, budget: Budget) -> GuideOptions:
+        """These options with what is left of ``budget`` as their time limit."""
+        return replace(self, timeout=budget.remaining())
+
+
+def _options(options: GuideOptions | None, changes: dict) -> GuideOptions:
+    """``options`` (the defaults if None) with the fields given as keywords replaced."""
+    return replace(options or GuideOptions(), **changes)
 
 
 @dataclass
 class GuidedResult(PlanResult):
     """A :class:`PlanResult` summed over every planning attempt, plus what guidance did.
 
-    ``plan`` is the accepted plan (``actions`` gives it as strings); the search counters and
+    ``plan`` is the accepted plan (``actions`` gives it as strings); when an external solver
+    found it, sgkit holds it as text only: ``external`` is then that attempt, ``plan`` stays
+    empty and ``actions`` and ``cost`` are the external plan's. The search counters and
     times add up all attempts. ``objects_used`` counts the objects of the last reduced
     problem (goal objects included), ``iterations`` the planning attempts, ``thresholds``
     the score threshold of each, ``invalid_plans`` the reduced plans the full problem
@@ -83,16 +144,43 @@ class GuidedResult(PlanResult):
     thresholds: list[float] = field(default_factory=list)
     kept: frozenset[str] = frozenset()
     attempts: list[tuple[float, int, str]] = field(default_factory=list)
+    external: Attempt | None = None
 
-    def add_attempt(self, found: PlanResult, threshold: float) -> None:
-        """Book one planning attempt at ``threshold``: its search's counters and times."""
-        self.iterations += 1
-        self.thresholds.append(threshold)
-        for counter in ("expanded", "generated", "evaluated", "search_time", "ground_time"):
+    @property
+    def actions(self) -> list[str]:
+        return list(self.external.actions) if self.external is not None else super().actions
+
+    @property
+    def cost(self) -> float:
+        return self.external.cost if self.external is not None else super().cost
+
+    def add_counters(self, found: Attempt) -> None:
+        """Add ``found``'s search counters and times to these (the frontier peak is a max)."""
+        for counter in COUNTERS:
             setattr(self, counter, getattr(self, counter) + getattr(found, counter))
         self.peak_frontier = max(self.peak_frontier, found.peak_frontier)
 
-    def accept(self, found: PlanResult, domain: Domain, problem: Problem,
+    def add_attempt(self, found: Attempt, threshold: float) -> None:
+        """Book one planning attempt at ``threshold``: its search's counters and times."""
+        self.iterations += 1
+        self.thresholds.append(threshold)
+        self.add_counters(found)
+
+    def add_run(self, found: GuidedResult) -> None:
+        """Book a whole guided run's attempts (a step of :func:`goal_agenda`)."""
+        self.add_counters(found)
+        self.iterations += found.iterations
+        self.invalid_plans += found.invalid_plans
+        self.thresholds += found.thresholds
+        self.objects_used, self.kept = found.objects_used, found.kept
+
+    def take_plan(self, found: Attempt) -> None:
+        """Hold ``found``'s plan as this result's: operators if sgkit found it, else text."""
+        is_ours = isinstance(found, PlanResult)
+        self.plan = list(found.plan) if is_ours else []
+        self.external = None if is_ours else found
+
+    def accept(self, found: Attempt, domain: Domain, problem: Problem,
                complete: bool) -> bool:
         """Take the attempt's plan if it is valid on the full ``problem``; True if taken.
 
@@ -108,7 +196,7 @@ class GuidedResult(PlanResult):
             self.reason = "failed"
             return False
         self.solved, self.reason = True, "solved"
-        self.plan, self.steps = found.plan, found.steps
+        self.take_plan(found)
         return True
 
 
@@ -154,18 +242,17 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
 class _Attempts:
     """Plans on reduced problems, validates on the full one, and keeps the books."""
 
-    def __init__(self, domain: Domain, problem: Problem, timeout: float | None,
-                 strategy: str, heuristic: str, node_limit: int | None,
-                 solver: Solver | None = None) -> None:
+    def __init__(self, domain: Domain, problem: Problem, options: GuideOptions) -> None:
         self.domain, self.problem = domain, problem
-        self.solver = solver or (lambda domain, reduced, left: solve(
-            domain, reduced, strategy, heuristic, timeout=left, node_limit=node_limit))
-        self.deadline = None if timeout is None else time.perf_counter() + timeout
+        self.solver = options.solver or (lambda domain, reduced, left: solve(
+            domain, reduced, options.strategy, options.heuristic, timeout=left,
+            node_limit=options.node_limit))
+        self.budget = Budget(options.timeout)
         self.result = GuidedResult(False, reason="failed", objects_total=len(problem.objects))
         self.tried: set[frozenset[str]] = set()
 
     def out_of_time(self) -> bool:
-        return self.deadline is not None and time.perf_counter() >= self.deadline
+        return self.budget.out_of_time()
 
     def plan(self, keep: set[str], threshold: float) -> bool:
         """Try the problem on ``keep``; True once a plan valid on the full problem is found.
@@ -180,8 +267,7 @@ class _Attempts:
             return False
         self.tried.add(key)
         reduced = self.problem.restrict(keep, self.domain)
-        remaining = None if self.deadline is None else self.deadline - time.perf_counter()
-        found = self.solver(self.domain, reduced, remaining)
+        found = self.solver(self.domain, reduced, self.budget.remaining())
         self.result.add_attempt(found, threshold)
         self.result.objects_used = len(reduced.objects)
         self.result.kept = frozenset(o.name for o in reduced.objects)
@@ -221,47 +307,44 @@ def threshold_sets(scores: dict[str, float], gamma: float, candidates: Iterable[
             k += 1
 
 
-def incremental(domain: Domain, problem: Problem, scores: dict[str, float], gamma: float = 0.9,
-                timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-                heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
-                solver: Solver | None = None) -> GuidedResult:
+def incremental(domain: Domain, problem: Problem, scores: dict[str, float],
+                options: GuideOptions | None = None, **changes) -> GuidedResult:
     """PLOI: thresholds ``gamma ** k`` for k = 1, 2, ... until a plan valid on the full
     problem is found (or ``timeout`` seconds, over all attempts, run out)."""
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit, solver)
+    options = _options(options, changes)
+    attempts = _Attempts(domain, problem, options)
     closure = support_closure(domain, problem)
-    for threshold, keep in threshold_sets(scores, gamma, [o.name for o in problem.objects],
-                                          closure):
+    for threshold, keep in threshold_sets(scores, options.gamma,
+                                          [o.name for o in problem.objects], closure):
         if attempts.plan(keep, threshold) or attempts.out_of_time():
             break
     return attempts.result
 
 
-def one_shot(domain: Domain, problem: Problem, scores: dict[str, float], threshold: float = 0.5,
-             timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-             heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
-             solver: Solver | None = None) -> GuidedResult:
+def one_shot(domain: Domain, problem: Problem, scores: dict[str, float],
+             options: GuideOptions | None = None, **changes) -> GuidedResult:
     """One attempt with the objects scoring at least ``threshold``; ``reason`` is "failed"
     if that reduced problem has no plan valid on the full one."""
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit, solver)
+    options = _options(options, changes)
+    attempts = _Attempts(domain, problem, options)
     keep = support_closure(domain, problem)(
-        {o.name for o in problem.objects if scores.get(o.name, 0.0) >= threshold})
-    attempts.plan(keep, threshold)
+        {o.name for o in problem.objects if scores.get(o.name, 0.0) >= options.threshold})
+    attempts.plan(keep, options.threshold)
     return attempts.result
 
 
-def top_k(domain: Domain, problem: Problem, scores: dict[str, float], k: int = 50,
-          timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-          heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
-          solver: Solver | None = None) -> GuidedResult:
+def top_k(domain: Domain, problem: Problem, scores: dict[str, float],
+          options: GuideOptions | None = None, **changes) -> GuidedResult:
     """One attempt with the goal's objects and the ``k`` best-scoring others (ties go to
     the object listed first); the threshold recorded is the k-th best score."""
-    if k < 0:
-        raise ValueError(f"k must be at least 0, not {k}")
+    options = _options(options, changes)
+    if options.k < 0:
+        raise ValueError(f"k must be at least 0, not {options.k}")
     goal = goal_objects(problem.goal)
     others = [o.name for o in problem.objects if o.name not in goal]
-    ranked = sorted(others, key=lambda name: -scores.get(name, 0.0))[:k]
+    ranked = sorted(others, key=lambda name: -scores.get(name, 0.0))[:options.k]
     threshold = scores.get(ranked[-1], 0.0) if ranked else 1.0
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit, solver)
+    attempts = _Attempts(domain, problem, options)
     attempts.plan(support_closure(domain, problem)(set(ranked) | goal), threshold)
     return attempts.result
 
@@ -288,10 +371,7 @@ def room_members(domain: Domain, problem: Problem,
 
 
 def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
-                 gamma: float = 0.9, timeout: float | None = None,
-                 strategy: str = DEFAULT_SEARCH, heuristic: str = DEFAULT_HEURISTIC,
-                 node_limit: int | None = None,
-                 scene: SceneGraph | None = None) -> GuidedResult:
+                 options: GuideOptions | None = None, **changes) -> GuidedResult:
     """Rooms first: rooms are ranked by their best object's score and taken in that order;
     the incremental planner runs over the objects of each new room, with the rooms before
     it kept whole. Objects in no room (the robot, the slots of its bag, the class objects)
@@ -299,18 +379,20 @@ def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
     the kept objects: keeping every class would multiply the ground ``place`` actions.
     The rooms are those of :func:`room_members`; a problem without any is one room, and
     this is then :func:`incremental`. Needs a scene-graph problem."""
+    options = _options(options, changes)
     if not is_scene_problem(domain):
         raise ValueError(f"domain '{domain.name}' writes no scene graph: hierarchical "
                          "guidance needs rooms (use incremental)")
-    members = (room_members(domain, problem, scene)
+    members = (room_members(domain, problem, options.scene)
                or {problem.name: [o.name for o in problem.objects]})
     ranked = sorted(members, key=lambda room: -max((scores.get(o, 0.0) for o in members[room]),
                                                    default=0.0))
     base: set[str] = set()
-    attempts = _Attempts(domain, problem, timeout, strategy, heuristic, node_limit)
+    attempts = _Attempts(domain, problem, options)
     closure = support_closure(domain, problem)
     for room in ranked:
-        for threshold, keep in threshold_sets(scores, gamma, members[room], closure, base):
+        for threshold, keep in threshold_sets(scores, options.gamma, members[room], closure,
+                                              base):
             if attempts.plan(keep, threshold) or attempts.out_of_time():
                 return attempts.result
         base |= set(members[room])
@@ -329,10 +411,8 @@ def agenda(goal: Formula) -> list[Formula]:
     return parts
 
 
-def goal_agenda(domain: Domain, problem: Problem, scorer: Scorer, gamma: float = 0.9,
-                timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-                heuristic: str = DEFAULT_HEURISTIC,
-                node_limit: int | None = None) -> GuidedResult:
+def goal_agenda(domain: Domain, problem: Problem, scorer: Scorer,
+                options: GuideOptions | None = None, **changes) -> GuidedResult:
     """Goal facts one at a time, each with PLOI's incremental planner.
 
     A rearrangement goal is a conjunction of facts that hardly interact (this item there,
@@ -344,34 +424,37 @@ def goal_agenda(domain: Domain, problem: Problem, scorer: Scorer, gamma: float =
     The step plans together are validated on the full problem. A goal that is no
     :func:`agenda`, a step that fails or a whole plan that is invalid falls back to
     :func:`incremental` on the whole problem for the time left, so the planner stays
-    complete in the limit.
+    complete in the limit. The steps' plans are chained as operators, so the steps are
+    planned by sgkit's planner, never by an external ``solver``.
     """
-    deadline = None if timeout is None else time.perf_counter() + timeout
-    options = {"strategy": strategy, "heuristic": heuristic, "node_limit": node_limit}
+    options = _options(options, changes)
+    if options.solver is not None:
+        raise ValueError("the goal agenda chains sgkit's plans: it takes no solver")
+    budget = Budget(options.timeout)
     total = GuidedResult(False, reason="failed", objects_total=len(problem.objects))
     facts = agenda(problem.goal)
     if len(facts) > 1:
-        plan = _step_by_step(domain, problem, facts, scorer, gamma, deadline, options, total)
+        plan = _step_by_step(domain, problem, facts, scorer, options, budget, total)
         if plan is not None:
             total.plan = plan
             if validate_plan(domain, problem, total.actions).valid:
                 total.solved, total.reason = True, "solved"
                 return total
             total.invalid_plans += 1
-    found = _scored(domain, problem, scorer, gamma, deadline, options, total)
+    found = _scored(domain, problem, scorer, options, budget, total)
     total.solved, total.plan, total.reason = found.solved, found.plan, found.reason
     return total
 
 
 def _step_by_step(domain: Domain, problem: Problem, facts: list[Formula], scorer: Scorer,
-                  gamma: float, deadline: float | None, options: dict,
+                  options: GuideOptions, budget: Budget,
                   total: GuidedResult) -> list[Operator] | None:
     """The steps of :func:`goal_agenda`: their plans one after the other, or None as soon
     as a step finds no plan."""
     state, plan = problem, []
     for i in range(1, len(facts) + 1):
         step = replace(state, goal=And(tuple(facts[:i])))
-        found = _scored(domain, step, scorer, gamma, deadline, options, total)
+        found = _scored(domain, step, scorer, options, budget, total)
         if not found.solved:
             return None
         plan += found.plan
@@ -379,20 +462,15 @@ def _step_by_step(domain: Domain, problem: Problem, facts: list[Formula], scorer
     return plan
 
 
-def _scored(domain: Domain, problem: Problem, scorer: Scorer, gamma: float,
-            deadline: float | None, options: dict, total: GuidedResult) -> GuidedResult:
-    """Score ``problem``, run :func:`incremental` until ``deadline``, add up the books."""
+def _scored(domain: Domain, problem: Problem, scorer: Scorer, options: GuideOptions,
+            budget: Budget, total: GuidedResult) -> GuidedResult:
+    """Score ``problem``, run :func:`incremental` in what is left of ``budget``, add up the
+    books."""
     start = time.perf_counter()
     scores = scorer(domain, problem)
     total.inference_time += time.perf_counter() - start
-    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-    found = incremental(domain, problem, scores, gamma, remaining, **options)
-    for counter in ("iterations", "expanded", "generated", "evaluated", "search_time",
-                    "ground_time", "invalid_plans"):
-        setattr(total, counter, getattr(total, counter) + getattr(found, counter))
-    total.peak_frontier = max(total.peak_frontier, found.peak_frontier)
-    total.thresholds += found.thresholds
-    total.objects_used, total.kept = found.objects_used, found.kept
+    found = incremental(domain, problem, scores, options.within(budget))
+    total.add_run(found)
     return found
 
 
@@ -407,44 +485,30 @@ def _progressed(domain: Domain, problem: Problem, found: GuidedResult) -> Proble
 
 # --- from the command line -------------------------------------------------------------------
 
+PLANNERS = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k,
+            "hierarchical": hierarchical}      # the modes that plan over one set of scores
+
+
 def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None = None,
-                mode: str = "incremental", gamma: float = 0.9, k: int = 50, seed: int = 0,
-                timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
-                heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
-                scene: SceneGraph | None = None) -> GuidedResult:
+                mode: str = "incremental", seed: int = 0, options: GuideOptions | None = None,
+                **changes) -> GuidedResult:
     """Score with ``guidance`` (:func:`~.guidance.make_scorer`) and plan in ``mode``.
 
-    ``gamma`` is the incremental, hierarchical and agenda planners' decay and the one-shot
-    planner's threshold; ``k`` is top-k's count. ``timeout`` covers scoring and planning
-    together. The agenda planner (:func:`goal_agenda`) is given the scorer itself, since
-    it scores each step's goal anew.
+    The options' ``timeout`` covers scoring and planning together. The agenda planner
+    (:func:`goal_agenda`) is given the scorer itself, since it scores each step's goal anew.
     """
     if mode not in MODES:
         raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(MODES)}")
-    start = time.perf_counter()
+    options = _options(options, changes)
+    budget = Budget(options.timeout)
     scorer = make_scorer(guidance, model_path, seed)
-    options = {"strategy": strategy, "heuristic": heuristic, "node_limit": node_limit}
     if mode == "agenda":        # it records its own inference time, summed over the steps
-        result = goal_agenda(domain, problem, scorer, gamma, _left(timeout, start), **options)
-        result.total_time = time.perf_counter() - start
-        return result
-    scored = time.perf_counter()
-    scores = scorer(domain, problem)
-    inference_time = time.perf_counter() - scored
-    options["timeout"] = _left(timeout, start)
-    if mode == "incremental":
-        result = incremental(domain, problem, scores, gamma, **options)
-    elif mode == "one-shot":
-        result = one_shot(domain, problem, scores, gamma, **options)
-    elif mode == "top-k":
-        result = top_k(domain, problem, scores, k, **options)
+        result = goal_agenda(domain, problem, scorer, options.within(budget))
     else:
-        result = hierarchical(domain, problem, scores, gamma, scene=scene, **options)
-    result.inference_time = inference_time
-    result.total_time = time.perf_counter() - start
+        scored = time.perf_counter()
+        scores = scorer(domain, problem)
+        inference_time = time.perf_counter() - scored
+        result = PLANNERS[mode](domain, problem, scores, options.within(budget))
+        result.inference_time = inference_time
+    result.total_time = budget.elapsed()
     return result
-
-
-def _left(timeout: float | None, start: float) -> float | None:
-    """What is left of ``timeout`` seconds counted from ``start`` (None: no limit)."""
-    return None if timeout is None else max(0.0, timeout - (time.perf_counter() - start))

@@ -14,9 +14,14 @@ class PlanResult:
 
     ``reason`` is ``"solved"``, ``"unsolvable"`` (the search space was exhausted: proven),
     ``"timeout"``, ``"node-limit"`` or, for incomplete strategies such as enforced
-    hill-climbing, ``"failed"`` (gave up without a proof). A plan from a peer planner
-    (:func:`sgkit.bench.runner.solve_with_peer`) comes as text: ``steps`` holds it and
-    ``plan`` stays empty, since sgkit never grounded the task.
+    hill-climbing, ``"failed"`` (gave up without a proof).
+
+    The plan comes in two forms: ``plan`` is the ground :class:`Operator` sequence the
+    search found (what a successor generator applies, with the goal-test steps that a
+    compiled goal adds), ``actions`` the same plan as ``(action arg ...)`` strings without
+    those steps (what a plan file, the validator and a reader see); ``length`` counts
+    ``actions``. An external planner's plan is text only and has its own result type
+    (:class:`sgkit.bench.runner.PeerResult`).
     """
 
     solved: bool
@@ -28,13 +33,10 @@ class PlanResult:
     search_time: float = 0.0
     peak_frontier: int = 0
     ground_time: float = 0.0
-    steps: list[str] | None = None
 
     @property
     def actions(self) -> list[str]:
         """The plan as ``(action args)`` strings, without compiled goal-test steps."""
-        if self.steps is not None:
-            return list(self.steps)
         return [op.name for op in self.plan if not op.is_goal_test]
 
     @property
@@ -66,3 +68,11 @@ class Budget:
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.start
+
+    def remaining(self) -> float | None:
+        """Seconds left of the time limit (0 once it has passed), None without a limit: what
+        a run that spends one budget over several searches gives the next one."""
+        return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())
+
+    def out_of_time(self) -> bool:
+        return self.deadline is not None and time.perf_counter() >= self.deadline

@@ -8,7 +8,7 @@ each drawing into ``ax`` if given (so a notebook can put several side by side) o
 new figure, and returning the axes.
 
 The learning experiments' figures (thesis 4.2) are here too, drawn from the rows of
-:func:`sgkit.learning.experiments.run` so that a script and a notebook reading its results
+:func:`sgkit.bench.experiments.run` so that a script and a notebook reading its results
 draw the same picture: :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`;
 :func:`save_figure` writes one to a file.
 """
@@ -26,8 +26,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from ..learning import thesis_numbers
-from ..learning.experiments import summary, top_k_success
+from ..bench import thesis_numbers
+from ..bench.experiments import summary, top_k_success
 from ..search.result import PlanResult
 
 if TYPE_CHECKING:
@@ -172,10 +172,10 @@ def table_7_times(rows: "pd.DataFrame", methods: Sequence[str] = ("plain", "rand
 
 def figure_19(rows: "pd.DataFrame", ax: Axes | None = None) -> Axes:
     """Thesis Figure 19: the success rate of one planning attempt with the top K objects,
-    against K, one line per scorer (:func:`~sgkit.learning.experiments.top_k_success`).
+    against K, one line per scorer (:func:`~sgkit.bench.experiments.top_k_success`).
 
     The thesis prints no numbers for this figure; the two its text gives for the GNN
-    (:data:`~sgkit.learning.thesis_numbers.FIGURE_19_GNN`) are drawn as black crosses.
+    (:data:`~sgkit.bench.thesis_numbers.FIGURE_19_GNN`) are drawn as black crosses.
     """
     ax = _axes(ax, (6.5, 4.0))
     rates = top_k_success(rows)

@@ -170,7 +170,7 @@ class ImportanceExplorer:
             self.outcome.value = "press Score first"
             return None
         chosen = self.chosen
-        result = one_shot(chosen.domain, chosen.problem, self.scores, self.threshold.value,
+        result = one_shot(chosen.domain, chosen.problem, self.scores, threshold=self.threshold.value,
                           timeout=self.time_limit.value)
         self.result = result
         seconds = result.ground_time + result.search_time

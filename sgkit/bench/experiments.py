@@ -2,7 +2,8 @@
 
 Every row of Tables 7-11 is a *method* (the plain planner, random guidance, PLOI, GAT, ...)
 run on the same test problems under the same time limit. A method here is any function
-``(domain, problem, timeout) -> PlanResult``; :func:`run` times each method on each problem
+``(domain, problem, timeout) -> Attempt`` (a PlanResult, or a peer's
+:class:`~.runner.PeerResult`); :func:`run` times each method on each problem
 and :func:`summary` reduces the rows to the thesis's columns: mean time, its standard
 deviation, failure rate and plan length. Time is wall-clock around the whole method, so a
 guided method pays for its inference and for every failed attempt.
@@ -17,19 +18,20 @@ from __future__ import annotations
 import resource
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
 import pandas as pd
 from ..progress import progress as progress_bar
 
-from ..bench.planners import planners
-from ..bench.runner import solve_with_peer
+from ..learning.guidance import Scorer, pruning_scorer
+from ..learning.planners import (PLANNERS, Attempt, GuidedResult, GuideOptions, Solver,
+                                 goal_agenda)
 from ..pddl import Domain, Problem
 from ..planner import solve
-from ..search.result import PlanResult
+from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
-from .guidance import Scorer, pruning_scorer
-from .planners import (GuidedResult, Solver, goal_agenda, hierarchical, incremental, one_shot,
-                       top_k)
+from .planners import planners
+from .runner import solve_with_peer
 
 Method = Solver    # a row of a table plans as a planner does: (domain, problem, timeout)
 
@@ -56,23 +58,24 @@ def peer_missing(name: str) -> str | None:
 
 
 def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
-    """Score the objects with ``scorer``, then plan with one of :mod:`.planners`' modes.
+    """Score the objects with ``scorer``, then plan with one of
+    :mod:`sgkit.learning.planners`' modes.
 
-    ``options`` go to the planner: ``gamma`` (incremental, hierarchical), ``threshold``
-    (one-shot), ``k`` (top-k), ``solver`` (what plans the reduced problems: :func:`peer`).
+    ``options`` are :class:`~sgkit.learning.planners.GuideOptions` fields: ``gamma``
+    (incremental, hierarchical), ``threshold`` (one-shot), ``k`` (top-k), ``solver`` (what
+    plans the reduced problems: :func:`peer`); the method's time limit is ``timeout``.
     The scorer's time is recorded as ``inference_time``.
     """
-    planners = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k,
-                "hierarchical": hierarchical}
-    if mode not in planners:
-        raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(planners)}")
+    if mode not in PLANNERS:
+        raise ValueError(f"unknown mode '{mode}': choose one of {', '.join(PLANNERS)}")
+    settings = GuideOptions(**options)
 
-    def method(domain: Domain, problem: Problem, timeout: float | None) -> PlanResult:
-        start = time.perf_counter()
+    def method(domain: Domain, problem: Problem, timeout: float | None) -> GuidedResult:
+        budget = Budget(timeout)
         scores = scorer(domain, problem)
-        inference = time.perf_counter() - start
-        left = None if timeout is None else max(0.0, timeout - inference)
-        result = planners[mode](domain, problem, scores, timeout=left, **options)
+        inference = budget.elapsed()
+        result = PLANNERS[mode](domain, problem, scores,
+                                replace(settings, timeout=budget.remaining()))
         result.inference_time = inference
         return result
     return method
@@ -89,10 +92,12 @@ def pruned() -> Method:
 
 
 def agenda(scorer: Scorer, **options) -> Method:
-    """Goal facts one at a time (:func:`~.planners.goal_agenda`), ``scorer`` called for
-    every step's goal; ``options`` (``gamma``) go to the planner."""
-    def method(domain: Domain, problem: Problem, timeout: float | None) -> PlanResult:
-        return goal_agenda(domain, problem, scorer, timeout=timeout, **options)
+    """Goal facts one at a time (:func:`~sgkit.learning.planners.goal_agenda`), ``scorer``
+    called for every step's goal; ``options`` (``gamma``) are GuideOptions fields."""
+    settings = GuideOptions(**options)
+
+    def method(domain: Domain, problem: Problem, timeout: float | None) -> GuidedResult:
+        return goal_agenda(domain, problem, scorer, replace(settings, timeout=timeout))
     return method
 
 
@@ -143,7 +148,7 @@ def cpu_seconds() -> float:
     return time.process_time() + children.ru_utime + children.ru_stime
 
 
-def row(method: str, domain: Domain, problem: Problem, result: PlanResult,
+def row(method: str, domain: Domain, problem: Problem, result: Attempt,
         elapsed: float) -> dict:
     """The columns every experiment records (``benchmarks/results/*.csv``).
 
@@ -166,7 +171,7 @@ def row(method: str, domain: Domain, problem: Problem, result: PlanResult,
         "ground_s": result.ground_time,
         "search_s": result.search_time,
         "evaluated": result.evaluated,
-        "plan_length": result.length if result.solved else None,
+        "plan_length": len(result.actions) if result.solved else None,
         "valid": (validate_plan(domain, problem, result.actions).valid if result.solved
                   else None),
         "objects_used": result.objects_used if is_guided else len(problem.objects),
