@@ -114,6 +114,17 @@ def header(df: pd.DataFrame, sessions: list[Record], title: str, made_by: str, u
     ]
 
 
+def section(heading: str, *blocks: str) -> list[str]:
+    """A ``##`` section of a page: its heading, each block (a paragraph, a table) after a
+    blank line, and a blank line to end it."""
+    return [f"## {heading}", *(line for block in blocks for line in ("", block)), ""]
+
+
+def figure_section(figures: dict[str, str]) -> list[str]:
+    """The last section of a page: every figure, by its path relative to the page."""
+    return ["## Figures", "", *[f"![{name}]({path})\n" for name, path in figures.items()]]
+
+
 def render(records: list[Record], sessions: list[Record], figures: dict[str, str],
            title: str, ablate: str | None = None, made_by: str = "sgkit bench report") -> str:
     """The report page; ``figures`` maps figure names to paths relative to the page."""
@@ -131,68 +142,38 @@ def render(records: list[Record], sessions: list[Record], figures: dict[str, str
         "The limit is wall-clock too, so other work on the machine (see the load averages "
         "above) slows every planner and can push runs near the limit over it.",
         "",
-        "## Targets: sgkit classic solves every task with a valid plan, no slower than FD "
-        "lama-first",
-        "",
-        *reports.target(df),
-        "",
-        "## Task completion by task type (thesis Table 5)",
-        "",
-        md(reports.with_thesis(reports.completion(df, "task_type"), published("task_type"))),
-        "",
-        "## Task completion by split (thesis Table 12)",
-        "",
-        md(reports.with_thesis(reports.completion(df, "split"), published("split"))),
-        "",
-        "## Plan time (s) and length by task type (thesis Table 13)",
-        "",
-        md(reports.with_thesis(reports.time_length(df, "task_type"),
-                               reports.thesis_time_length())),
-        "",
-        "## Plan time (s) and length by split (thesis Figure 17, right)",
-        "",
-        md(reports.time_length(df, "split")),
-        "",
-        f"## {ablate} per task type in each split (thesis Table 6)",
-        "",
-        md(reports.ablation(df, ablate)),
-        "",
-        "## How the runs ended",
-        "",
-        "*unsolvable*: the planner proved there is no plan; *failed*: an incomplete search "
-        "gave up; *invalid*: a plan the validator rejected (counted as not solved).",
-        "",
-        md(reports.outcomes(df)),
-        "",
-        "## Reported unsolvable (thesis Figure 18)",
-        "",
-        md(reports.count(df, "unsolvable", "task_type")),
-        "",
-        md(reports.count(df, "unsolvable", "split")),
-        "",
-        "Ill-posed tasks (goal true at the start, or naming a class the scene lacks) / "
-        "tasks, by task type and split:",
-        "",
-        md(reports.ill_posed(df)),
-        "",
-        "## Timeout rates (thesis Figure 22)",
-        "",
-        md(reports.rate(df, "timeout", "task_type")),
-        "",
-        md(reports.rate(df, "timeout", "split")),
-        "",
-        "## Partial completion and do no harm (thesis 4.1, future work)",
-        "",
-        "Partial completion: the share of the goal's conjuncts true where the plan ends "
-        "(SGPlan goals are one existential, so this is 0 or 1 per task). Harm: a valid plan "
-        "that leaves open a receptacle it opened, or on a light it switched on that the goal "
-        "does not need (`sgkit.bench.harm`); the last column counts such a plan as failed.",
-        "",
-        md(reports.future_metrics(df)),
-        "",
-        "## Figures",
-        "",
-        *[f"![{name}]({path})\n" for name, path in figures.items()],
+        *section("Targets: sgkit classic solves every task with a valid plan, no slower than "
+                 "FD lama-first", "\n".join(reports.target(df))),
+        *section("Task completion by task type (thesis Table 5)",
+                 md(reports.with_thesis(reports.completion(df, "task_type"),
+                                        published("task_type")))),
+        *section("Task completion by split (thesis Table 12)",
+                 md(reports.with_thesis(reports.completion(df, "split"), published("split")))),
+        *section("Plan time (s) and length by task type (thesis Table 13)",
+                 md(reports.with_thesis(reports.time_length(df, "task_type"),
+                                        reports.thesis_time_length()))),
+        *section("Plan time (s) and length by split (thesis Figure 17, right)",
+                 md(reports.time_length(df, "split"))),
+        *section(f"{ablate} per task type in each split (thesis Table 6)",
+                 md(reports.ablation(df, ablate))),
+        *section("How the runs ended",
+                 "*unsolvable*: the planner proved there is no plan; *failed*: an incomplete "
+                 "search gave up; *invalid*: a plan the validator rejected (counted as not "
+                 "solved).", md(reports.outcomes(df))),
+        *section("Reported unsolvable (thesis Figure 18)",
+                 md(reports.count(df, "unsolvable", "task_type")),
+                 md(reports.count(df, "unsolvable", "split")),
+                 "Ill-posed tasks (goal true at the start, or naming a class the scene lacks) "
+                 "/ tasks, by task type and split:", md(reports.ill_posed(df))),
+        *section("Timeout rates (thesis Figure 22)", md(reports.rate(df, "timeout", "task_type")),
+                 md(reports.rate(df, "timeout", "split"))),
+        *section("Partial completion and do no harm (thesis 4.1, future work)",
+                 "Partial completion: the share of the goal's conjuncts true where the plan "
+                 "ends (SGPlan goals are one existential, so this is 0 or 1 per task). Harm: a "
+                 "valid plan that leaves open a receptacle it opened, or on a light it switched "
+                 "on that the goal does not need (`sgkit.bench.harm`); the last column counts "
+                 "such a plan as failed.", md(reports.future_metrics(df))),
+        *figure_section(figures),
     ]
     return "\n".join(sections)
 
@@ -207,25 +188,15 @@ def render_taskography(records: list[Record], sessions: list[Record], figures: d
         *header(df, sessions, title, made_by, "problems", "domain",
                 replayed=" on the full problem"),
         "",
-        "## Success rate and mean time (s) per domain",
-        "",
-        "Ours: the share of problems solved with a valid plan within the limit, and the mean "
-        "end-to-end wall-clock time over the solved ones.",
-        "",
-        md(reports.by_domain(df)),
-        "",
-        "Published (Taskography, CoRL 2021; test splits, on its own machine and limits; T is "
-        "mean planning time for FD, FF and BFWS and wall time for PLOI and hierarchical):",
-        "",
-        md(reports.published_by_domain().reindex(domains)),
-        "",
-        "## How the runs ended",
-        "",
-        md(reports.outcomes(df)),
-        "",
-        "## Figures",
-        "",
-        *[f"![{name}]({path})\n" for name, path in figures.items()],
+        *section("Success rate and mean time (s) per domain",
+                 "Ours: the share of problems solved with a valid plan within the limit, and "
+                 "the mean end-to-end wall-clock time over the solved ones.",
+                 md(reports.by_domain(df)),
+                 "Published (Taskography, CoRL 2021; test splits, on its own machine and "
+                 "limits; T is mean planning time for FD, FF and BFWS and wall time for PLOI "
+                 "and hierarchical):", md(reports.published_by_domain().reindex(domains))),
+        *section("How the runs ended", md(reports.outcomes(df))),
+        *figure_section(figures),
     ]
     return "\n".join(sections)
 
