@@ -104,7 +104,7 @@ def _plan(args: argparse.Namespace) -> int:
                                    timeout=args.timeout, strategy=args.search,
                                    heuristic=args.heuristic, node_limit=args.node_limit)
             result = guided_plan(domain, problem, args.guidance, args.model, args.mode,
-                                 args.seed, options)
+                                 args.seed, options=options)
         extra |= {"objects_used": result.objects_used, "objects_total": result.objects_total,
                   "iterations": result.iterations, "inference_time": result.inference_time}
     total = time.perf_counter() - start

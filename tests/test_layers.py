@@ -78,7 +78,8 @@ def layer(name: str) -> int:
 def violations(source: str, module: str, is_package: bool = False) -> list[str]:
     """The imports of ``source`` (module ``module``) that reach above its own layer."""
     own = layer(module)
-    return [f"{module}:{line} imports {name}" for line, name in imported(ast.parse(source), module, is_package)
+    return [f"{module}:{line} imports {name}"
+            for line, name in imported(ast.parse(source), module, is_package)
             if layer(name) > own
             and not any(module == a and name.startswith(b) for a, b in KNOWN_LEAKS)]
 

@@ -310,7 +310,8 @@ def test_importance_explorer_keeps_what_one_shot_planning_keeps():
         assert f"<b>{len(kept[threshold])} of 12 objects kept</b>" in explorer.kept_text.value
         result = explorer.plan()
         assert result.kept == kept[threshold]
-        expected = one_shot(explorer.chosen.domain, problem, explorer.scores, threshold)
+        expected = one_shot(explorer.chosen.domain, problem, explorer.scores,
+                            threshold=threshold)
         assert result.solved == expected.solved
         assert ("<b>solvable</b>" in explorer.outcome.value) == result.solved
     assert goal_objects(problem.goal) <= kept[1.0] <= kept[0.5] <= kept[0.0]

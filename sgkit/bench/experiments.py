@@ -74,8 +74,7 @@ def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
         budget = Budget(timeout)
         scores = scorer(domain, problem)
         inference = budget.elapsed()
-        result = PLANNERS[mode](domain, problem, scores,
-                                replace(settings, timeout=budget.remaining()))
+        result = PLANNERS[mode](domain, problem, scores, options=settings.within(budget))
         result.inference_time = inference
         return result
     return method
@@ -97,7 +96,7 @@ def agenda(scorer: Scorer, **options) -> Method:
     settings = GuideOptions(**options)
 
     def method(domain: Domain, problem: Problem, timeout: float | None) -> GuidedResult:
-        return goal_agenda(domain, problem, scorer, replace(settings, timeout=timeout))
+        return goal_agenda(domain, problem, scorer, options=replace(settings, timeout=timeout))
     return method
 
 

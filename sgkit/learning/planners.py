@@ -308,7 +308,7 @@ def threshold_sets(scores: dict[str, float], gamma: float, candidates: Iterable[
 
 
 def incremental(domain: Domain, problem: Problem, scores: dict[str, float],
-                options: GuideOptions | None = None, **changes) -> GuidedResult:
+                *, options: GuideOptions | None = None, **changes) -> GuidedResult:
     """PLOI: thresholds ``gamma ** k`` for k = 1, 2, ... until a plan valid on the full
     problem is found (or ``timeout`` seconds, over all attempts, run out)."""
     options = _options(options, changes)
@@ -322,7 +322,7 @@ def incremental(domain: Domain, problem: Problem, scores: dict[str, float],
 
 
 def one_shot(domain: Domain, problem: Problem, scores: dict[str, float],
-             options: GuideOptions | None = None, **changes) -> GuidedResult:
+             *, options: GuideOptions | None = None, **changes) -> GuidedResult:
     """One attempt with the objects scoring at least ``threshold``; ``reason`` is "failed"
     if that reduced problem has no plan valid on the full one."""
     options = _options(options, changes)
@@ -334,7 +334,7 @@ def one_shot(domain: Domain, problem: Problem, scores: dict[str, float],
 
 
 def top_k(domain: Domain, problem: Problem, scores: dict[str, float],
-          options: GuideOptions | None = None, **changes) -> GuidedResult:
+          *, options: GuideOptions | None = None, **changes) -> GuidedResult:
     """One attempt with the goal's objects and the ``k`` best-scoring others (ties go to
     the object listed first); the threshold recorded is the k-th best score."""
     options = _options(options, changes)
@@ -371,7 +371,7 @@ def room_members(domain: Domain, problem: Problem,
 
 
 def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
-                 options: GuideOptions | None = None, **changes) -> GuidedResult:
+                 *, options: GuideOptions | None = None, **changes) -> GuidedResult:
     """Rooms first: rooms are ranked by their best object's score and taken in that order;
     the incremental planner runs over the objects of each new room, with the rooms before
     it kept whole. Objects in no room (the robot, the slots of its bag, the class objects)
@@ -412,7 +412,7 @@ def agenda(goal: Formula) -> list[Formula]:
 
 
 def goal_agenda(domain: Domain, problem: Problem, scorer: Scorer,
-                options: GuideOptions | None = None, **changes) -> GuidedResult:
+                *, options: GuideOptions | None = None, **changes) -> GuidedResult:
     """Goal facts one at a time, each with PLOI's incremental planner.
 
     A rearrangement goal is a conjunction of facts that hardly interact (this item there,
@@ -469,7 +469,7 @@ def _scored(domain: Domain, problem: Problem, scorer: Scorer, options: GuideOpti
     start = time.perf_counter()
     scores = scorer(domain, problem)
     total.inference_time += time.perf_counter() - start
-    found = incremental(domain, problem, scores, options.within(budget))
+    found = incremental(domain, problem, scores, options=options.within(budget))
     total.add_run(found)
     return found
 
@@ -490,8 +490,8 @@ PLANNERS = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k,
 
 
 def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None = None,
-                mode: str = "incremental", seed: int = 0, options: GuideOptions | None = None,
-                **changes) -> GuidedResult:
+                mode: str = "incremental", seed: int = 0, *,
+                options: GuideOptions | None = None, **changes) -> GuidedResult:
     """Score with ``guidance`` (:func:`~.guidance.make_scorer`) and plan in ``mode``.
 
     The options' ``timeout`` covers scoring and planning together. The agenda planner
@@ -503,12 +503,12 @@ def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str
     budget = Budget(options.timeout)
     scorer = make_scorer(guidance, model_path, seed)
     if mode == "agenda":        # it records its own inference time, summed over the steps
-        result = goal_agenda(domain, problem, scorer, options.within(budget))
+        result = goal_agenda(domain, problem, scorer, options=options.within(budget))
     else:
         scored = time.perf_counter()
         scores = scorer(domain, problem)
         inference_time = time.perf_counter() - scored
-        result = PLANNERS[mode](domain, problem, scores, options.within(budget))
+        result = PLANNERS[mode](domain, problem, scores, options=options.within(budget))
         result.inference_time = inference_time
     result.total_time = budget.elapsed()
     return result
