@@ -40,6 +40,10 @@ PLOI's reduced problems), with the thesis's times for the same problems beside.
 ``--pddlgym-only`` runs that section alone (with ``--train``: trains only its checkpoint)
 and puts it into the existing report in place of the old one, the rest left as it was.
 
+The experiment itself (checkpoints, methods, measurement, tables) is
+:mod:`sgkit.bench.blocks_large`, which a notebook can call; this script parses its
+arguments, runs it and writes the report.
+
 Usage::
 
     .venv/bin/python benchmarks/learning_blocks_large.py --train   # label, train, measure
@@ -65,7 +69,6 @@ import os
 import shlex
 import sys
 import time
-from dataclasses import dataclass, replace
 from datetime import datetime
 from functools import partial
 from pathlib import Path
@@ -74,270 +77,27 @@ import matplotlib
 
 matplotlib.use("Agg")                       # files only, no display
 import pandas as pd  # noqa: E402
-from tqdm import tqdm  # noqa: E402
 
 from sgkit.bench import experiments, reports, thesis_numbers  # noqa: E402
+from sgkit.bench.blocks_large import (CHECKPOINTS, CONFIG, FD_ORACLE, FD_PLAIN,  # noqa: E402
+                                      FD_PLOI, KS, ORACLE, PDDLGYM_CHECKPOINT, PEER, QUICK_KS,
+                                      load_models, measure, measure_pddlgym, pddlgym_suite,
+                                      per_problem, ploi_checks, ratios, same_problems, suite,
+                                      thesis_ratio, train_all, where_time_goes, with_cpu)
 from sgkit.bench.runner import machine  # noqa: E402
-from sgkit.domains.blocks import generate  # noqa: E402
-from sgkit.learning.guidance import Scorer, label_scorer, random_scorer  # noqa: E402
-from sgkit.learning.labels import (THESIS_PROBLEM_SIZE, plan_objects,  # noqa: E402
-                                   sufficient_objects, top_share_target)
-from sgkit.learning.suites import PLOI_SUITE, Suite, blocks_suite, ploi_suite  # noqa: E402
-from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
-from sgkit.pddl import Domain, Problem  # noqa: E402
-from sgkit.pddl.model import goal_objects  # noqa: E402
+from sgkit.learning.suites import PLOI_SUITE  # noqa: E402
+from sgkit.learning.training import MODELS_DIR  # noqa: E402
 from sgkit.viz.plots import figure_19, save_figure, table_7_times  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 # Tables of this report: the index's name heads its column, numbers to 3 places.
 markdown = partial(reports.markdown, digits=3, corner=None)
 NAME = "learning_blocks_large"
-SEED = 0
-GAMMA = 0.9
-KS = tuple(range(25, 136, 10))     # Figure 19's x axis
-QUICK_KS = (25, 55)
-QUICK_SEED = 5000                  # --quick's test problems share no seed with suite a's
-ORACLE = "oracle (plan objects)"   # beyond the thesis: the best any scorer could do
-PEER = "fd-classic"                # Fast Downward, lazy greedy h_FF: the thesis's planner
-FD_PLAIN, FD_PLOI, FD_ORACLE = "plain FD", "PLOI over FD", "oracle over FD"
-# hidden 64 and positive weight 0.8 put every object the test problems need above the
-# first threshold (0.9), so PLOI plans once; the defaults (32, 0.7) needed 2-4 attempts.
-CONFIG = TrainConfig(model="gnn", hidden=64, positive_weight=0.8, patience=60, seed=SEED)
-
-
-@dataclass(frozen=True)
-class Checkpoint:
-    """A shipped model: its file stem in data/models/ and its supervision size."""
-
-    name: str
-    top: int | None          # sufficient sets cut at top/135 of a problem; None: not cut
-    row: str                 # how the report names it
-
-
-CHECKPOINTS = (
-    Checkpoint("ploi-blocks-a", None, "PLOI"),
-    Checkpoint("ploi-blocks-a-top100", 100, "Trained with Top 100 Objects"),
-    Checkpoint("ploi-blocks-a-top50", 50, "Trained with Top 50 Objects"),
-)
-PDDLGYM_CHECKPOINT = Checkpoint(f"ploi-{PLOI_SUITE}", None, "PLOI")
 PDDLGYM_NAME = f"{NAME}-pddlgym"      # its results/ and figures/ files
 PDDLGYM_HEADING = f"## Table 7 on PDDLGym's {PLOI_SUITE}: the thesis's own problems"
 
 
-def suite(quick: bool) -> Suite:
-    """Suite a; ``--quick`` has 8 of its training problems and 2 test problems of 40 and
-    45 blocks (seeded), small enough that random guidance takes a second, not ten."""
-    data = blocks_suite("a")
-    if not quick:
-        return data
-    test = tuple(replace(generate(n, goal, seed=QUICK_SEED + n), name=f"quick-{n}")
-                 for n, goal in ((40, 10), (45, 12)))
-    return Suite(data.name, data.domain, data.train[:8], test)
-
-
-def pddlgym_suite(quick: bool) -> Suite:
-    """PDDLGym's ``manyblockssmallpiles``; ``--quick`` trains on 8 of its training problems
-    and plans two others (of 23 and 18 blocks), where random guidance takes milliseconds."""
-    data = ploi_suite()
-    return replace(data, train=data.train[:8], test=data.train[8:10]) if quick else data
-
-
-# --- training ---------------------------------------------------------------------------------
-
-def train_checkpoint(data: Suite, checkpoint: Checkpoint, config: TrainConfig) -> tuple[
-        TrainedModel, dict]:
-    """Label the training problems for ``checkpoint`` and train it; the model and its costs."""
-    start, load = time.perf_counter(), os.getloadavg()[0]
-    examples = [(data.domain, problem,
-                 sufficient_objects(data.domain, problem, seed=SEED,
-                                    target=top_share_target(problem, checkpoint.top)))
-                for problem in tqdm(data.train, desc=f"labels {checkpoint.name}", leave=False)]
-    labelled = time.perf_counter()
-    model = train(examples, config, progress=False)
-    done = time.perf_counter()
-    positives = [len(positive) / len(problem.objects) for _, problem, positive in examples]
-    cut = f"{checkpoint.top}/{THESIS_PROBLEM_SIZE}" if checkpoint.top else "not cut"
-    return model, {"model": checkpoint.name, "labels cut at": cut,
-                   "label_s": labelled - start, "train_s": done - labelled,
-                   "total_s": done - start, "epochs": len(model.history),
-                   "positive_share": sum(positives) / len(positives),
-                   "load_start": load, "load_end": os.getloadavg()[0]}
-
-
-def train_all(data: Suite, checkpoints: tuple[Checkpoint, ...], models: Path, record: Path,
-              quick: bool) -> None:
-    """Train and save ``checkpoints`` on ``data``; their costs go to the CSV ``record``."""
-    config = replace(CONFIG, epochs=5) if quick else CONFIG
-    rows = []
-    for checkpoint in tqdm(checkpoints, desc="training"):
-        model, costs = train_checkpoint(data, checkpoint, config)
-        model.save(models / f"{checkpoint.name}.pt")
-        rows.append(costs)
-    pd.DataFrame(rows).to_csv(record, index=False)
-
-
-def load_models(checkpoints: tuple[Checkpoint, ...], folder: Path,
-                domain: Domain) -> dict[str, TrainedModel]:
-    """The checkpoints, by name; a one-line ValueError if one is missing or does not fit."""
-    return {c.name: TrainedModel.load(folder / f"{c.name}.pt", domain) for c in checkpoints}
-
-
-# --- the methods ------------------------------------------------------------------------------
-
-def top_k_total(scorer: Scorer, k_total: int) -> experiments.Method:
-    """Top-K with K counting the goal's objects, as Figure 19 does: the goal's objects and
-    the ``k_total - |goal|`` best others (:func:`sgkit.learning.planners.top_k` counts
-    only the others)."""
-    def method(domain: Domain, problem: Problem, timeout: float | None):
-        others = max(0, k_total - len(goal_objects(problem.goal)))
-        return experiments.guided(scorer, "top-k", k=others)(domain, problem, timeout)
-    return method
-
-
-def oracle_scorer(data: Suite, timeout: float) -> Scorer:
-    """Scores 1 for the objects of a plan found beforehand on the full problem, else 0:
-    what a perfect scorer would keep. Its time is PLOI's floor with this planner: planning
-    on a reduced problem with nothing superfluous in it. (Its labels cost a plain planner
-    run each, made here, before and outside the timing.)"""
-    labels = {problem.name: plan_objects(data.domain, problem, timeout)
-              for problem in tqdm(data.test, desc="oracle labels", leave=False)}
-    return lambda domain, problem: label_scorer(labels[problem.name])(domain, problem)
-
-
-def table7_methods(ploi: Scorer, oracle: Scorer | None, peers: bool
-                   ) -> dict[str, experiments.Method]:
-    """Table 7's rows: plain planner, random guidance, PLOI, the oracle (if given); with
-    ``peers``, Fast Downward plain and planning PLOI's (and the oracle's) reduced problems."""
-    def incremental(scorer: Scorer, **options) -> experiments.Method:
-        return experiments.guided(scorer, "incremental", gamma=GAMMA, **options)
-
-    methods = {"plain": experiments.plain(), "random": incremental(random_scorer(SEED)),
-               "PLOI": incremental(ploi)}
-    if oracle is not None:
-        methods[ORACLE] = incremental(oracle)
-    if peers:
-        fd = experiments.peer(PEER)
-        methods |= {FD_PLAIN: fd, FD_PLOI: incremental(ploi, solver=fd)}
-        if oracle is not None:
-            methods[FD_ORACLE] = incremental(oracle, solver=fd)
-    return methods
-
-
-def measure_pddlgym(data: Suite, model: TrainedModel, timeout: float, repeat: int,
-                    peers: bool) -> pd.DataFrame:
-    """Table 7's rows on PDDLGym's problems, each the median of ``repeat`` runs."""
-    rows = experiments.median_run(table7_methods(model.scores, None, peers), data.domain,
-                                  data.test, timeout, repeat)
-    rows.insert(0, "experiment", "pddlgym")
-    return rows
-
-
-def measure(data: Suite, models: dict[str, TrainedModel], ks: tuple[int, ...],
-            timeout: float, repeat: int, peers: bool = True) -> pd.DataFrame:
-    """Every row of the three experiments: one per method x problem; Tables 7 and 8 are
-    the median of ``repeat`` runs (Figure 19's success rates need one). With ``peers``,
-    Table 7 also has Fast Downward's rows: plain, and planning PLOI's and the oracle's
-    reduced problems."""
-    ploi, oracle = models["ploi-blocks-a"].scores, oracle_scorer(data, timeout)
-    table7 = table7_methods(ploi, oracle, peers)
-    table8 = {c.row: experiments.guided(models[c.name].scores, "incremental", gamma=GAMMA)
-              for c in CHECKPOINTS if c.top is not None}
-    figure19 = {f"top-{k} {name}": top_k_total(scorer, k) for k in ks
-                for name, scorer in (("GNN", ploi), ("random", random_scorer(SEED)))}
-    frames = []
-    for experiment, methods, times in (("table7", table7, repeat), ("table8", table8, repeat),
-                                       ("figure19", figure19, 1)):
-        frame = experiments.median_run(methods, data.domain, data.test, timeout, times)
-        frame.insert(0, "experiment", experiment)
-        frames.append(frame)
-    rows = pd.concat(frames, ignore_index=True)
-    rows["k"] = rows["method"].str.extract(r"^top-(\d+) ", expand=False).astype("Int64")
-    return rows
-
-
 # --- the report -------------------------------------------------------------------------------
-
-def per_problem(rows: pd.DataFrame, methods: list[str], thesis: dict[str, dict[str, float]],
-                thesis_columns: list[str]) -> pd.DataFrame:
-    """Time per problem of ``methods``, problems by size, the thesis's rows beside by rank
-    (its problems are other problems: only the shape compares), then mean and std."""
-    times = rows.pivot(index="problem", columns="method", values="time_s")[methods]
-    sizes = rows.groupby("problem")["objects_total"].first()
-    order = sizes.sort_values(kind="stable").index
-    ours = times.loc[order]
-    ours.index = [f"{p} ({sizes[p]} objects)" for p in order]
-    theirs = [name for name in thesis if name not in ("Mean", "Standard Deviation")]
-    table = ours.copy()
-    for column in thesis_columns:
-        values = [thesis[name][column] for name in theirs][:len(table)]
-        table[f"{column} (thesis)"] = values + [None] * (len(table) - len(values))
-    table.insert(len(methods), "problem (thesis)",
-                 theirs[:len(table)] + [""] * max(0, len(table) - len(theirs)))
-    summary = {"mean": ours.mean(), "std": ours.std(ddof=0)}
-    for label, source in (("mean", "Mean"), ("std", "Standard Deviation")):
-        line = dict(summary[label])
-        line["problem (thesis)"] = source
-        line.update({f"{c} (thesis)": thesis[source][c] for c in thesis_columns})
-        table.loc[label] = line
-    table.index.name = "problem"
-    return table
-
-
-def with_cpu(rows: pd.DataFrame) -> pd.DataFrame:
-    """:func:`experiments.summary` with the plans the validator accepted on the full
-    problem, and the mean CPU time beside the mean wall-clock time."""
-    summary = experiments.summary(rows)
-    summary.insert(summary.columns.get_loc("solved") + 1, "valid plans",
-                   rows["valid"].eq(True).groupby(rows["method"], sort=False).sum())
-    summary.insert(summary.columns.get_loc("time std (s)") + 1, "CPU mean (s)",
-                   rows.groupby("method", sort=False)["cpu_s"].mean())
-    return summary
-
-
-def where_time_goes(rows: pd.DataFrame) -> pd.DataFrame:
-    """Per method, the mean split of its time: scoring, grounding, search, the rest."""
-    grouped = rows.groupby("method", sort=False)
-    table = pd.DataFrame({
-        "time (s)": grouped["time_s"].mean(),
-        "CPU (s)": grouped["cpu_s"].mean(),
-        "inference (s)": grouped["inference_s"].mean(),
-        "grounding (s)": grouped["ground_s"].mean(),
-        "search (s)": grouped["search_s"].mean(),
-        "attempts": grouped["iterations"].mean(),
-        "evaluations": grouped["evaluated"].mean(),
-        "objects used": grouped["objects_used"].mean(),
-    })
-    table["other (s)"] = (table["time (s)"] - table["inference (s)"] - table["grounding (s)"]
-                          - table["search (s)"])
-    evaluated = grouped["evaluated"].sum()
-    table["ms per evaluation"] = (1000 * grouped["search_s"].sum() / evaluated).where(
-        evaluated > 0)                     # a peer's evaluations are not counted
-    table.index.name = "method"
-    return table
-
-
-def ratios(summary: pd.DataFrame) -> pd.DataFrame:
-    """Each method's mean time (wall-clock and CPU) and how many times PLOI's it is."""
-    mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
-    table = pd.DataFrame({"mean time (s)": mean, "PLOI is faster by": mean / mean["PLOI"],
-                          "mean CPU time (s)": cpu, "PLOI is faster by (CPU)": cpu / cpu["PLOI"]})
-    table.index.name = "method"
-    return table
-
-
-def ploi_checks(summary: pd.DataFrame) -> list[tuple[str, bool, str]]:
-    """The targets both Table 7 sections share: PLOI solves all, under 0.5 s a problem,
-    20x faster than random guidance; as (target, met, measured)."""
-    mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
-    solved, problems = int(summary.loc["PLOI", "solved"]), int(summary.loc["PLOI", "problems"])
-    return [
-        (f"PLOI solves every problem ({problems}/{problems})", solved == problems,
-         f"{solved}/{problems}"),
-        ("mean time per problem < 0.5 s", mean["PLOI"] < 0.5, f"{mean['PLOI']:.3f} s"),
-        (">= 20x faster than random guidance", mean["random"] / mean["PLOI"] >= 20,
-         f"{mean['random'] / mean['PLOI']:.1f}x (CPU time: {cpu['random'] / cpu['PLOI']:.1f}x)"),
-    ]
-
 
 def check_table(title: str, checks: list[tuple[str, bool, str]]) -> str:
     lines = [f"| {title} | measured | met |", "|---|---|---|"]
@@ -407,27 +167,12 @@ def fd_findings(table: pd.DataFrame) -> str:
         f"x fewer operators) buys about that much, whichever the planner.")
 
 
-def thesis_ratio(row: str | None) -> float:
-    """Table 7's random / PLOI: from the row ``row``, or from the per-problem times."""
-    table = thesis_numbers.TABLE_7
-    rows = [row] if row else [name for name in table
-                              if name not in ("Mean", "Standard Deviation")]
-    return (sum(table[r]["Random Guidance"] for r in rows)
-            / sum(table[r]["PLOI"] for r in rows))
-
-
 def training_section(path: Path) -> str:
     if not path.is_file():
         return ("No training record next to this report: the models were trained by an "
                 f"earlier `--train` run (`results/{path.name}`).")
     frame = pd.read_csv(path).set_index("model")
     return markdown(frame)
-
-
-def thesis_table(table: dict[str, dict[str, float]]) -> pd.DataFrame:
-    frame = pd.DataFrame(table).T
-    frame.index.name = "problem (thesis)"
-    return frame
 
 
 def run_line(args: argparse.Namespace, loads: tuple[tuple[float, ...], tuple[float, ...]],
@@ -444,14 +189,6 @@ def run_line(args: argparse.Namespace, loads: tuple[tuple[float, ...], tuple[flo
             f"{run}: {elapsed:.0f} s. Time limit per method and problem: "
             f"{args.timeout:.0f} s. {timed} is the median of "
             f"{int(rows['repeats'].max())} run(s) of the method on the problem.")
-
-
-def same_problems(rows: pd.DataFrame) -> bool:
-    """Whether the problems' object counts are thesis Table 7's ten rows, one to one."""
-    ours = sorted(rows.groupby("problem")["objects_total"].first())
-    theirs = sorted(int(name.split()[0]) for name in thesis_numbers.TABLE_7
-                    if name[0].isdigit())
-    return ours == theirs
 
 
 def pddlgym_section(args: argparse.Namespace, rows: pd.DataFrame, out: Path,

@@ -4,8 +4,9 @@ The models are trained here for a second or two on problems of 5-10 blocks, whic
 enough for what is asserted: the AG scores put plan operators well above the others on
 problems not trained on, its planner then searches fewer operators than the ground task
 has, and a policy trained on one plan replays it. The shipped checkpoints
-(``benchmarks/learning_blocks_gat.py --train``) are checked against the script's configs,
-and the GNN AG one on suite b's test problems. Nothing is timed.
+(``benchmarks/learning_blocks_gat.py --train``) are checked against the experiment's
+configs (:mod:`sgkit.bench.blocks_gat`), and the GNN AG one on suite b's test problems.
+Nothing is timed.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import pytest
 import torch
 from torch.nn.functional import cross_entropy
 
+from sgkit.bench import blocks_gat
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.grounding import ground
 from sgkit.learning import actions
@@ -199,8 +201,8 @@ def shipped_action_model(name: str) -> ActionModel:
         pytest.skip(str(missing))
 
 
-def test_shipped_action_models_are_the_scripts(benchmark_script):
-    for checkpoint in benchmark_script("learning_blocks_gat").ACTION_CHECKPOINTS:
+def test_shipped_action_models_are_the_experiment_s():
+    for checkpoint in blocks_gat.ACTION_CHECKPOINTS:
         model = shipped_action_model(checkpoint.name)
         assert (model.kind, model.config) == (checkpoint.kind, checkpoint.config)
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from sgkit.bench import experiments
+from sgkit.bench import blocks_gat, experiments
 from sgkit.learning.suites import blocks_suite
 from sgkit.learning.training import MODELS_DIR, TrainedModel, shipped_model
 
@@ -109,10 +109,10 @@ def test_shipped_gat_regr_one_shot_solves_at_least_8_of_10(suite_b):
     assert rows["solved"].sum() >= 8
 
 
-def test_shipped_gat_relation_head_keeps_the_goal_relations(suite_b, benchmark_script):
+def test_shipped_gat_relation_head_keeps_the_goal_relations(suite_b):
     model = shipped("gat-blocks-b")
     problem = suite_b.test[0]
     kept = model.important_relations(suite_b.domain, problem)
     everything = model.relation_scores(suite_b.domain, problem)
-    goal = {r for r in everything if r in benchmark_script(NAME).goal_relations(problem)}
+    goal = {r for r in everything if r in blocks_gat.goal_relations(problem)}
     assert goal and goal <= kept < set(everything)

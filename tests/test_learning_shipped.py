@@ -16,6 +16,7 @@ import csv
 import pytest
 import torch
 
+from sgkit.bench import blocks_large
 from sgkit.learning.planners import incremental
 from sgkit.learning.suites import blocks_suite, ploi_suite
 from sgkit.learning.training import TrainedModel, shipped_model
@@ -44,10 +45,10 @@ def evaluate(model: TrainedModel, suite) -> list:
             for problem in suite.test]
 
 
-def test_checkpoints_load_with_the_scripts_config(script, suite_a):
-    for checkpoint in script.CHECKPOINTS:
+def test_checkpoints_load_with_the_experiment_s_config(suite_a):
+    for checkpoint in blocks_large.CHECKPOINTS:
         model = TrainedModel.load(shipped_model(checkpoint.name), suite_a.domain)
-        assert model.config == script.CONFIG, checkpoint.name
+        assert model.config == blocks_large.CONFIG, checkpoint.name
         assert model.config.model == "gnn"
         assert model.vocabulary.domain == suite_a.domain.name
 
@@ -65,11 +66,11 @@ def test_suite_a_model_refuses_pddlgyms_blocks_so_it_has_its_own(manyblocks):
         TrainedModel.load(shipped_model("ploi-blocks-a"), manyblocks.domain)
 
 
-def test_shipped_manyblockssmallpiles_model_plans_a_test_problem(script, manyblocks):
-    name = script.PDDLGYM_CHECKPOINT.name
+def test_shipped_manyblockssmallpiles_model_plans_a_test_problem(manyblocks):
+    name = blocks_large.PDDLGYM_CHECKPOINT.name
     assert name == "ploi-manyblockssmallpiles"
     model = TrainedModel.load(shipped_model(name), manyblocks.domain)
-    assert model.config == script.CONFIG
+    assert model.config == blocks_large.CONFIG
     problem = min(manyblocks.test, key=lambda p: len(p.objects))      # problem47
     assert (problem.name, len(problem.objects)) == ("manyblockssmallpiles-problem47", 112)
     result = incremental(manyblocks.domain, problem,
@@ -80,8 +81,8 @@ def test_shipped_manyblockssmallpiles_model_plans_a_test_problem(script, manyblo
 
 
 @pytest.mark.slow
-def test_shipped_manyblockssmallpiles_model_solves_its_test_suite(script, manyblocks):
-    model = TrainedModel.load(shipped_model(script.PDDLGYM_CHECKPOINT.name), manyblocks.domain)
+def test_shipped_manyblockssmallpiles_model_solves_its_test_suite(manyblocks):
+    model = TrainedModel.load(shipped_model(blocks_large.PDDLGYM_CHECKPOINT.name), manyblocks.domain)
     results = evaluate(model, manyblocks)
     assert [r.solved for r in results] == [True] * 10
     for problem, result in zip(manyblocks.test, results):
@@ -89,12 +90,12 @@ def test_shipped_manyblockssmallpiles_model_solves_its_test_suite(script, manybl
 
 
 @pytest.mark.slow
-def test_retraining_manyblockssmallpiles_gives_the_shipped_file(script, manyblocks, tmp_path):
+def test_retraining_manyblockssmallpiles_gives_the_shipped_file(manyblocks, tmp_path):
     """Seeded labels and seeded, deterministic, one-thread training: on this CPU and torch
     build the retrained checkpoint is the shipped file, byte for byte (torch names a
     checkpoint's archive after its file, hence the same file name)."""
-    checkpoint = script.PDDLGYM_CHECKPOINT
-    retrained, costs = script.train_checkpoint(manyblocks, checkpoint, script.CONFIG)
+    checkpoint = blocks_large.PDDLGYM_CHECKPOINT
+    retrained, costs = blocks_large.train_checkpoint(manyblocks, checkpoint, blocks_large.CONFIG)
     path = tmp_path / f"{checkpoint.name}.pt"
     retrained.save(path)
     shipped = TrainedModel.load(shipped_model(checkpoint.name), manyblocks.domain)
@@ -112,7 +113,7 @@ def test_table8_models_solve_the_large_test_suite(suite_a, name):
 
 
 @pytest.mark.slow
-def test_retraining_reaches_the_shipped_quality(script, suite_a):
+def test_retraining_reaches_the_shipped_quality(suite_a):
     """Labels (seeded drop order, generous planner budgets) and training (seeded, one
     thread, deterministic kernels) are reproducible, so on this machine the retrained model
     is the shipped one. Another CPU or torch build may round differently and tip a
@@ -120,7 +121,7 @@ def test_retraining_reaches_the_shipped_quality(script, suite_a):
     the 30-40 kept), is about one pile more or less, while a worse model would keep dozens
     more or fail."""
     shipped = TrainedModel.load(shipped_model("ploi-blocks-a"), suite_a.domain)
-    retrained, costs = script.train_checkpoint(suite_a, script.CHECKPOINTS[0], script.CONFIG)
+    retrained, costs = blocks_large.train_checkpoint(suite_a, blocks_large.CHECKPOINTS[0], blocks_large.CONFIG)
     assert retrained.config == shipped.config
     before, after = evaluate(shipped, suite_a), evaluate(retrained, suite_a)
     assert sum(r.solved for r in after) == sum(r.solved for r in before) == 10
