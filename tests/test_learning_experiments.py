@@ -72,12 +72,23 @@ def test_a_peer_plan_is_validated_before_it_counts(problems):
     plan = solve(domain, problem).actions
     right = solve_with_peer(printing(plan), domain, problem, timeout=30)
     assert right.solved and right.actions == plan
+    assert right.cost == validate_plan(domain, problem, plan).cost > 0    # not 0: the validator's
     wrong = solve_with_peer(printing(plan[1:]), domain, problem, timeout=30)
     assert (wrong.solved, wrong.reason) == (False, "invalid")
     # PLOI over a peer whose plans are wrong never accepts one, and says so.
     result = incremental(domain, problem, {}, timeout=30,
                          solver=lambda d, p, t: solve_with_peer(printing(plan[1:]), d, p, t))
     assert not result.solved and result.reason == "invalid"
+
+
+def test_ploi_over_a_peer_holds_the_peer_s_text_plan(problems):
+    domain, problem = blocks_domain(), problems[0]
+    plan = solve(domain, problem).actions
+    result = incremental(domain, problem, {}, timeout=30,
+                         solver=lambda d, p, t: solve_with_peer(printing(plan), d, p, t))
+    assert result.solved and isinstance(result.external, PeerResult)
+    assert result.plan == [] and result.actions == plan
+    assert result.cost == result.external.cost == validate_plan(domain, problem, plan).cost
 
 
 def test_cpu_time_counts_the_peer_s_process(problems):

@@ -12,9 +12,9 @@ from sgkit.domains.sgplan import generate_tasks, sgplan_domain, task_problem
 from sgkit.learning.guidance import (goal_anchors, knn_scorer, label_scorer, make_scorer,
                                      random_scorer)
 from sgkit.learning.labels import plan_objects, solves_with
-from sgkit.learning.planners import (MODES, guided_plan, hierarchical, incremental,
-                                     is_scene_problem, one_shot, room_members,
-                                     support_closure, threshold_sets, top_k)
+from sgkit.learning.planners import (MODES, GuideOptions, goal_agenda, guided_plan,
+                                     hierarchical, incremental, is_scene_problem, one_shot,
+                                     room_members, support_closure, threshold_sets, top_k)
 from sgkit.pddl import And, Atom, Exists, Problem, TypedName, parse_domain, parse_problem
 from sgkit.pddl.model import goal_objects
 from sgkit.planner import solve
@@ -213,6 +213,42 @@ def test_timeout_stops_the_incremental_planner():
     result = incremental(DOMAIN, problem, random_scorer(0)(DOMAIN, problem), timeout=0.0)
     assert not result.solved
     assert result.reason == "timeout"
+
+
+# --- one options object ---------------------------------------------------------------------
+
+def test_an_options_object_and_keywords_plan_alike():
+    problem = generate(30, 8, seed=2)
+    scores = random_scorer(0)(DOMAIN, problem)
+    given = incremental(DOMAIN, problem, scores, options=GuideOptions(gamma=0.8, timeout=60))
+    keywords = incremental(DOMAIN, problem, scores, gamma=0.8, timeout=60)
+    assert given.solved and given.attempts == keywords.attempts
+    assert given.thresholds[:2] == pytest.approx([0.8, 0.64])
+
+
+def test_keywords_replace_the_fields_of_the_options_given():
+    problem = generate(30, 8, seed=2)
+    scores = random_scorer(0)(DOMAIN, problem)
+    result = incremental(DOMAIN, problem, scores, options=GuideOptions(gamma=0.5), gamma=0.8)
+    assert result.thresholds[0] == pytest.approx(0.8)
+
+
+def test_the_one_shot_threshold_is_its_own_field():
+    problem = generate(30, 8, seed=2)
+    everything = guided_plan(DOMAIN, problem, "knn", mode="one-shot", gamma=0.9, threshold=0.0)
+    assert everything.objects_used == everything.objects_total == 30
+    assert everything.thresholds == [0.0]
+
+
+def test_a_positional_gamma_is_refused():
+    problem = piles_problem()
+    with pytest.raises(TypeError):
+        incremental(DOMAIN, problem, {}, 0.9)
+
+
+def test_the_goal_agenda_takes_no_solver():
+    with pytest.raises(ValueError, match="takes no solver"):
+        goal_agenda(DOMAIN, piles_problem(), knn_scorer(), solver=lambda d, p, t: solve(d, p))
 
 
 # --- guided_plan, the command line's entry ---------------------------------------------------

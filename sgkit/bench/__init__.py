@@ -22,6 +22,8 @@ Fast Downward side by side, one module per part of the job:
 * ``experiments``: thesis 4.2's methods (the plain planner, a peer, PLOI and the guided
   planners of :mod:`sgkit.learning.planners`, SCRUB) side by side on test problems, and the
   thesis's summary columns;
+* ``blocks_large`` and ``blocks_gat``: thesis 4.2.1's and 4.2.2's Blocks experiments
+  (Tables 7-8 and Figure 19; Tables 9-11), which ``benchmarks/learning_blocks_*.py`` run;
 * ``cli``: ``sgkit bench run`` and ``sgkit bench report``.
 
 In a notebook::

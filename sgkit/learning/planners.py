@@ -83,6 +83,9 @@ class Attempt(Protocol):
     @property
     def actions(self) -> list[str]: ...
 
+    @property
+    def cost(self) -> float: ...
+
 
 Solver = Callable[[Domain, Problem, float | None], Attempt]     # (domain, problem, timeout)
 
