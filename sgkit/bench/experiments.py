@@ -21,13 +21,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 import pandas as pd
-from ..progress import progress as progress_bar
 
 from ..learning.guidance import Scorer, pruning_scorer
 from ..learning.planners import (PLANNERS, Attempt, GuidedResult, GuideOptions, Solver,
                                  goal_agenda)
 from ..pddl import Domain, Problem
 from ..planner import solve
+from ..progress import progress as progress_bar
 from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
 from .planners import planners
@@ -63,7 +63,8 @@ def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
 
     ``options`` are :class:`~sgkit.learning.planners.GuideOptions` fields: ``gamma``
     (incremental, hierarchical), ``threshold`` (one-shot), ``k`` (top-k), ``solver`` (what
-    plans the reduced problems: :func:`peer`); the method's time limit is ``timeout``.
+    plans the reduced problems: :func:`peer`); the time limit is the method's ``timeout``
+    argument, spent through one Budget on scoring and planning.
     The scorer's time is recorded as ``inference_time``.
     """
     if mode not in PLANNERS:
@@ -83,9 +84,10 @@ def guided(scorer: Scorer, mode: str = "incremental", **options) -> Method:
 def pruned() -> Method:
     """SCRUB: prune the problem by the scene graph's rules, then plan once, no recourse.
 
-    This is the one-shot planner over :func:`~.guidance.pruning_scorer`'s 0/1 scores, so
-    the reduced plan is validated on the full problem like every guided plan, and the
-    pruning time is recorded as its ``inference_time``.
+    This is the one-shot planner over the 0/1 scores of
+    :func:`~sgkit.learning.guidance.pruning_scorer`, so the reduced plan is validated on the
+    full problem like every guided plan, and the pruning time is recorded as its
+    ``inference_time``.
     """
     return guided(pruning_scorer(), "one-shot", threshold=1.0)
 
