@@ -36,7 +36,7 @@ SEED = 0
 GAMMA = 0.9
 KS = tuple(range(25, 136, 10))     # Figure 19's x axis
 QUICK_KS = (25, 55)
-QUICK_SEED = 5000                  # --quick's test problems share no seed with suite a's
+QUICK_SEED = 5000                  # the quick test problems share no seed with suite a's
 ORACLE = "oracle (plan objects)"   # beyond the thesis: the best any scorer could do
 PEER = "fd-classic"                # Fast Downward, lazy greedy h_FF: the thesis's planner
 FD_PLAIN, FD_PLOI, FD_ORACLE = "plain FD", "PLOI over FD", "oracle over FD"
@@ -66,7 +66,7 @@ PDDLGYM_CHECKPOINT = Checkpoint(f"ploi-{PLOI_SUITE}", None, "PLOI")
 # --- the suites -----------------------------------------------------------------------------
 
 def suite(quick: bool) -> Suite:
-    """Suite a; ``--quick`` has 8 of its training problems and 2 test problems of 40 and
+    """Suite a; ``quick``: 8 of its training problems and 2 test problems of 40 and
     45 blocks (seeded), small enough that random guidance takes a second, not ten."""
     data = blocks_suite("a")
     if not quick:
@@ -77,8 +77,8 @@ def suite(quick: bool) -> Suite:
 
 
 def pddlgym_suite(quick: bool) -> Suite:
-    """PDDLGym's ``manyblockssmallpiles``; ``--quick`` trains on 8 of its training problems
-    and plans two others (of 23 and 18 blocks), where random guidance takes milliseconds."""
+    """PDDLGym's ``manyblockssmallpiles``; ``quick``: train on 8 of its training problems
+    and plan two others (of 23 and 18 blocks), where random guidance takes milliseconds."""
     data = ploi_suite()
     return replace(data, train=data.train[:8], test=data.train[8:10]) if quick else data
 
