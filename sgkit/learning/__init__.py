@@ -15,7 +15,8 @@ attributes. The package, one idea per module:
 * ``inference``: a checkpoint's object scores on numpy, so ``sgkit plan`` never imports
   torch (issue 14: a guided plan in under a second, whole process included).
 * ``guidance``: scorers over objects: the trained models, random guidance, K-NN to the goal.
-* ``planners``: planning over scores: incremental (PLOI's gamma schedule), one-shot, top-K.
+* ``planners``: planning over scores: incremental (PLOI's gamma schedule), one-shot, top-K,
+  rooms first, the goal agenda, all driven by one ``GuideOptions``.
 * ``actions``: Table 9's baselines that score ground actions: GNN action grounding and a
   policy cloned from plans.
 * ``layers``: GCN, R-GCN, GAT and message passing written out, for notebook 06.
