@@ -10,6 +10,7 @@ dependencies:
   - python=3.11
   - pip
   - numpy
+  - numba
   - networkx
   - matplotlib
   - pandas

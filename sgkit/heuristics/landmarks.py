@@ -15,9 +15,9 @@ operators that never add q. Whatever every first achiever requires must be true 
 before q first becomes true: a fact in the precondition of *all* first achievers is
 itself a landmark p, and p is *greedy-necessarily ordered* before q (p ->gn q). Starting
 from the goals and repeating this for every new landmark finds the landmark graph. Each
-step is one relaxed exploration, done with the arrays of
-:class:`~sgkit.heuristics.relaxation.RelaxedTask`. Conditional effects count as achievers
-with the effect's condition added to the precondition; negative preconditions are ignored
+step is one relaxed exploration run to the end with that one fact forbidden
+(:meth:`~sgkit.heuristics.relaxation.Propagation.fact_costs`). Conditional effects count as
+achievers with the effect's condition added to the precondition; negative preconditions are ignored
 (which only makes the reachable set larger, so no false landmark can come of it).
 
 **Counting, from the state alone.** LAMA counts the landmarks not yet *accepted* along the
@@ -50,24 +50,16 @@ import numpy as np
 
 from ..grounding.task import Operator, State, Task
 from .base import Heuristic
-from .relaxation import RelaxedTask
+from .propagation import NO_FACT
+from .relaxation import Propagation
 
 
-def relaxed_reachable(relaxed: RelaxedTask, state: State, forbidden: int | None = None
+def relaxed_reachable(propagation: Propagation, state: State, forbidden: int = NO_FACT
                       ) -> np.ndarray:
     """Which facts are reachable from ``state`` ignoring deletes (and negative
     preconditions), when no action may add ``forbidden``: a boolean array by fact."""
-    missing = np.ones(relaxed.n_facts)               # 1.0: not reached (yet)
-    missing[np.fromiter(state, dtype=np.intp, count=len(state))] = 0.0
-    while True:
-        action_missing = relaxed.over_preconditions(missing, np.maximum)
-        added = np.minimum.reduceat(action_missing[relaxed.achievers], relaxed.achieved_starts)
-        new = relaxed.achieved[(added == 0.0) & (missing[relaxed.achieved] == 1.0)]
-        if forbidden is not None:
-            new = new[new != forbidden]
-        if len(new) == 0:
-            return missing == 0.0
-        missing[new] = 0.0
+    cost, _, _ = propagation.fact_costs(state, additive=False, forbidden=forbidden)
+    return np.isfinite(cost)
 
 
 @dataclass
@@ -90,19 +82,18 @@ class LandmarkGraph:
         return result
 
 
-def find_landmarks(task: Task, relaxed: RelaxedTask | None = None) -> LandmarkGraph:
+def find_landmarks(task: Task, propagation: Propagation | None = None) -> LandmarkGraph:
     """Backchain from the goals through shared preconditions of first achievers."""
-    relaxed = relaxed or RelaxedTask(task)
+    propagation = propagation or Propagation(task)
+    relaxed = propagation.lists
     goal = frozenset(task.goal)
     landmarks = set(goal)
     successors: dict[int, set[int]] = {p: set() for p in goal}
     todo = deque(sorted(goal - task.init))
     while todo:
         fact = todo.popleft()
-        reachable = relaxed_reachable(relaxed, task.init, forbidden=fact)
-        achievers = relaxed.achievers[relaxed.achiever_offsets[fact]:
-                                      relaxed.achiever_offsets[fact + 1]]
-        first = [relaxed.preconditions(int(a)) for a in achievers]
+        reachable = relaxed_reachable(propagation, task.init, forbidden=fact)
+        first = [relaxed.preconditions(a) for a in relaxed.achievers_of(fact)]
         first = [set(pre) for pre in first if reachable[pre].all()]
         if not first:
             continue              # relaxed-unreachable: the task is unsolvable (h = inf)
@@ -124,8 +115,8 @@ class LandmarkCount(Heuristic):
 
     def __init__(self, task: Task) -> None:
         super().__init__(task)
-        self.relaxed = RelaxedTask(task)
-        self.graph = find_landmarks(task, self.relaxed)
+        self.propagation = Propagation(task)
+        self.graph = find_landmarks(task, self.propagation)
         self._predecessors = self.graph.predecessors()
 
     def accepted(self, state: State) -> set[int]:
@@ -175,6 +166,7 @@ class LandmarkCount(Heuristic):
                        and state.isdisjoint(effect.neg_pre) for effect in op.conditional)]
 
     def _needed_unless_dead_end(self, state: State) -> set[int] | None:
-        if not relaxed_reachable(self.relaxed, state)[self.relaxed.goal].all():
+        cost, _, _ = self.propagation.explore(state, additive=False)
+        if not self.propagation.reaches_goal(cost):
             return None
         return self.needed(state)

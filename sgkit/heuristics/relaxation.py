@@ -33,28 +33,47 @@ serves, so the value, the plan's cost, is that of a real relaxed plan: h_max <= 
 <= h_add. The relaxed plan also names the *helpful actions* (Fast Downward's preferred
 operators): the plan's operators applicable right now, the moves that make progress.
 
-**Computing the costs.** The equations above are solved by fixed-point iteration, like
-Bellman-Ford shortest paths: start with 0 for the facts of the state and infinity for the
-rest, then repeatedly recompute every action's cost from its preconditions and every
-fact's cost from its achievers until nothing changes. After round k a fact's cost is the
-cheapest over support trees of depth <= k, so the rounds are the layers of the relaxed
-planning graph (:func:`relaxed_planning_graph`) and there are few of them. Each round is a
-handful of numpy operations over index arrays built once per task (:class:`RelaxedTask`),
-so a state with 45,000 operators costs milliseconds rather than a Python loop over them.
+**Computing the costs** (:func:`~sgkit.heuristics.propagation.explore`) is Dijkstra's
+shortest-path algorithm on facts, generalised to actions with several preconditions (Knuth
+1977; what HSP, FF and Fast Downward do): facts leave a priority queue cheapest first, so a
+fact's cost is final when it leaves; each action counts its preconditions not yet reached,
+and when the count drops to zero the action *fires* and offers each fact it adds the cost
+``cost(a) + C(pre(a))``. Every action fires at most once, so one evaluation is linear in
+the size of the task (plus the queue), and it stops as soon as the last goal fact leaves the
+queue. A fact's *level* is the depth of its cheapest support (the layer of the relaxed
+planning graph, :func:`relaxed_planning_graph`, by which it is reached at its cost); the
+queue orders facts by (cost, level), and h_FF's best supporter is the cheapest achiever of
+lowest level, the first in operator order among those. Its preconditions have a lower level
+than the fact itself, which keeps relaxed plans free of cycles even through zero-cost
+actions, and lets the plan be listed level by level.
+
+**Two tiers, one code** (:class:`Propagation`). The loops of :mod:`.propagation` run as
+plain Python on lists while a search is short, because importing numba and loading its
+cached machine code costs about a second of CPU, more than a small problem's whole search.
+Once a heuristic has spent ``COMPILE_AFTER`` seconds in them, or at once if the task has
+more than ``COMPILE_LARGER_THAN`` relaxed actions, the same functions run compiled by numba
+(:mod:`.compiled`) on arrays: the values are identical, only the speed changes. The
+environment variable ``SGKIT_JIT`` forces a tier: ``0`` plain Python only (numba never
+imported), ``1`` compiled from the first call. (``NUMBA_DISABLE_JIT=1``, numba's own switch,
+makes the compiled tier run the same functions uncompiled on arrays.)
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from itertools import chain
+import os
+from time import perf_counter
 
 import numpy as np
 
 from ..grounding.task import Operator, State, Task
+from . import propagation
 from .base import Heuristic
+from .propagation import AXIOM, NO_FACT, relaxed_task
 
-Combine = Callable[..., np.ndarray]   # np.add or np.maximum, called as f(x, y, out=x)
+JIT = os.environ.get("SGKIT_JIT", "")    # "0": plain Python, "1": compiled, else tiered
+COMPILE_AFTER = 0.3                      # seconds in the plain loops before compiling
+COMPILE_LARGER_THAN = 20_000             # relaxed actions: compile from the start
 
 
 def relaxed_effect(op: Operator, facts: set[int] | frozenset[int]) -> frozenset[int]:
@@ -92,209 +111,125 @@ def relaxed_planning_graph(task: Task, state: State) -> list[tuple[set[int], lis
         reached |= new_facts
 
 
-class RelaxedTask:
-    """The relaxed task as flat integer arrays, built once, and the cost fixed point.
+class Propagation:
+    """A task's relaxed actions and the tier of loops that explores them (see above).
 
-    The relaxed task has one pseudo-action per (operator, effect): the operator's own adds,
-    and each conditional effect separately. They are numbered by decreasing number of
-    preconditions, so that the preconditions can be stored *by column*:
-    ``pre_columns[j]`` holds the j-th precondition of every pseudo-action that has more
-    than j of them, and those pseudo-actions are exactly the first ``len(pre_columns[j])``.
-    Combining the precondition costs of all pseudo-actions is then one vectorised step per
-    column (blocks world has at most 3) instead of a loop over tens of thousands of actions.
-
-    The achievers go the other way, by fact: ``achievers`` lists pseudo-actions sorted by
-    the fact they add (then by operator), and the achievers of fact f are
-    ``achievers[achiever_offsets[f]:achiever_offsets[f + 1]]``, also kept as the array
-    ``achievers_of[f]``. ``achieved`` are the facts with at least one achiever and
-    ``achieved_starts`` where each one's run begins, the segments ``np.minimum.reduceat``
-    takes the minimum over.
-
-    The relaxed plan, unlike the costs, is built one fact at a time, and visits only a few
-    dozen facts. For that walk each pseudo-action's preconditions are also kept as a tuple
-    (``pre_rows``) and its operator as a plain int (``operator_index``): a Python loop
-    reads these far faster than it can slice and index numpy arrays.
+    ``lists`` is the task as Python lists, kept for reading (landmarks walk its achievers);
+    ``relaxed`` is the form the current tier runs on, the lists or their arrays.
     """
 
     def __init__(self, task: Task) -> None:
-        self.task = task
-        self.n_facts = len(task.facts)
-        # The pseudo-actions as plain Python lists (cheap to build for 45k operators).
-        operator_of, pres, add_counts, add_facts = [], [], [], []
-        operators = task.relaxed_operators        # real operators first, then the axioms
-        for index, op in enumerate(operators):
-            effects = [(op.pre, op.add)] + [(op.pre | e.pre, e.add) for e in op.conditional]
-            for pre, add in effects:
-                if add:
-                    operator_of.append(index)
-                    pres.append(tuple(pre))
-                    add_counts.append(len(add))
-                    add_facts += add
-        counts = np.array([len(pre) for pre in pres], dtype=np.intp)
-        order = np.argsort(-counts, kind="stable")     # new number i = old number order[i]
-        renumber = np.empty_like(order)
-        renumber[order] = np.arange(len(order))
-        self.operator_of = np.array(operator_of, dtype=np.intp)[order]
-        self.operator_cost = np.array([op.cost for op in operators], dtype=np.float64)
-        self.action_cost = self.operator_cost[self.operator_of]
-        # Column j: the j-th precondition of the pseudo-actions with more than j of them.
-        pre_facts_array = np.fromiter(chain.from_iterable(pres), dtype=np.intp,
-                                      count=int(counts.sum()))
-        first_pre = (np.cumsum(counts) - counts)[order]
-        self.pre_columns = [pre_facts_array[first_pre[:np.count_nonzero(counts > j)] + j]
-                            for j in range(int(counts.max(initial=0)))]
-        self.pre_rows = [pres[old] for old in order.tolist()]
-
-        fact = np.array(add_facts, dtype=np.intp)
-        action = renumber[np.repeat(np.arange(len(order)), add_counts)]
-        by_fact = np.lexsort((action, self.operator_of[action], fact))
-        self.achievers = action[by_fact]
-        per_fact = np.bincount(fact, minlength=self.n_facts)
-        self.achiever_offsets = np.concatenate(([0], np.cumsum(per_fact)))
-        self.achieved = np.flatnonzero(per_fact)
-        self.achieved_starts = self.achiever_offsets[self.achieved]
-        self.achievers_of = np.split(self.achievers, self.achiever_offsets[1:-1])
-        self.operator_index = self.operator_of.tolist()
-        self.goal = np.array(sorted(task.goal), dtype=np.intp)
+        self.lists = relaxed_task(task)
+        self.goal: list[int] = self.lists.goal
+        self.relaxed, self.loops = self.lists, propagation
+        self.every_fact: range | np.ndarray = range(self.lists.n_facts)
+        self.spent = 0.0
+        large = len(self.lists.cost) > COMPILE_LARGER_THAN
+        if JIT == "1" or (JIT != "0" and large):
+            self.compile()
 
     @property
-    def n_actions(self) -> int:
-        return len(self.operator_of)
+    def compiled(self) -> bool:
+        return self.loops is not propagation
 
-    def preconditions(self, action: int) -> list[int]:
-        """The preconditions of one pseudo-action, in the order of its column entries."""
-        return list(self.pre_rows[action])
+    def compile(self) -> None:
+        """Switch to the compiled tier (importing numba, once per process)."""
+        from . import compiled
+        self.relaxed, self.loops = self.lists.as_arrays(), compiled
+        self.every_fact = np.arange(self.lists.n_facts)
 
-    def action_level(self, action: int, level: np.ndarray) -> int:
-        """The level of a pseudo-action: the highest level of its preconditions (0 if none)."""
-        return int(max(map(level.__getitem__, self.pre_rows[action]), default=0))
-
-    def over_preconditions(self, fact_values: np.ndarray, combine: Combine) -> np.ndarray:
-        """Each pseudo-action's sum (``np.add``) or max (``np.maximum``) of ``fact_values``
-        over its preconditions; 0 for an action without any."""
-        result = np.zeros(self.n_actions, dtype=fact_values.dtype)
-        for column in self.pre_columns:
-            rows = result[:len(column)]          # a view: the actions with this column
-            combine(rows, fact_values[column], out=rows)
+    def explore(self, state: State, additive: bool, forbidden: int = NO_FACT,
+                to_end: bool = False) -> tuple:
+        """(cost, level, supporter) per fact from ``state`` (lists or arrays, *true*
+        last), until the goal facts (``to_end``: all facts) have their costs."""
+        goal = self.every_fact if to_end else self.relaxed.goal
+        if self.compiled:
+            state_array = np.fromiter(state, dtype=np.int64, count=len(state))
+            return self.loops.explore(self.relaxed, state_array, goal, additive, forbidden)
+        start = perf_counter()
+        result = propagation.explore(self.relaxed, state, goal, additive, forbidden)
+        self.spent += perf_counter() - start
+        if self.spent > COMPILE_AFTER and JIT != "0":
+            self.compile()
         return result
 
-    def fact_costs(self, state: State,
-                   combine: Combine) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Solve the cost equations for ``state`` (``np.add``: h_add, ``np.maximum``: h_max).
+    def plan_steps(self, level, supporter) -> list[tuple[int, int]]:
+        """(level, operator) of each best supporter on h_FF's relaxed plan."""
+        return self.loops.relaxed_plan_steps(self.relaxed, level, supporter)
 
-        Returns (fact costs, fact levels, pseudo-action costs). A fact's *level* is the
-        round in which it got its final cost (0 for the state's facts); its best supporter
-        always has preconditions of lower level, which keeps relaxed plans free of cycles.
-        """
-        cost = np.full(self.n_facts, math.inf)
-        cost[np.fromiter(state, dtype=np.intp, count=len(state))] = 0.0
-        level = np.zeros(self.n_facts, dtype=np.intp)
-        round_ = 0
-        while True:
-            round_ += 1
-            action_cost = self.over_preconditions(cost, combine)
-            action_cost += self.action_cost
-            best = np.minimum.reduceat(action_cost[self.achievers], self.achieved_starts)
-            improved = best < cost[self.achieved]
-            if not improved.any():
-                return cost, level, action_cost
-            facts = self.achieved[improved]
-            cost[facts] = best[improved]
-            level[facts] = round_
+    def reaches_goal(self, cost) -> bool:
+        return all(cost[fact] < math.inf for fact in self.goal)
 
-    def best_supporter(self, fact: int, cost: np.ndarray, level: np.ndarray,
-                       action_cost: np.ndarray) -> tuple[int, int]:
-        """The achiever of ``fact`` that h_FF uses, and its level: of the achievers of least
-        h_add cost, the first (in operator order) of lowest level.
-
-        No cheapest achiever has a level below ``level[fact] - 1``: one that did would have
-        given the fact its final cost a round earlier. So when the first cheapest achiever
-        has that level, it is the answer, and only the rare other case compares them all.
-        """
-        achievers = self.achievers_of[fact]
-        first = int(achievers[action_cost[achievers].argmin()])
-        first_level = self.action_level(first, level)
-        if first_level < level[fact]:
-            return first, first_level
-        cheapest = achievers[action_cost[achievers] == cost[fact]].tolist()
-        return min(((a, self.action_level(a, level)) for a in cheapest), key=lambda p: p[1])
-
-    def relaxed_plan(self, state: State) -> tuple[list[Operator], float]:
-        """FF's relaxed plan from h_add best supporters, in a valid order, and its cost.
-
-        The plan lists operators by the level of their pseudo-actions, so each one comes
-        after the supporters of its preconditions. An operator whose different conditional
-        effects are needed at different levels is listed once per level; its cost, like
-        every operator's, counts once. An unreachable goal gives ([], inf).
-        """
-        cost, level, action_cost = self.fact_costs(state, np.add)
-        if not np.isfinite(cost[self.goal]).all():
-            return [], math.inf
-        steps: set[tuple[int, int]] = set()      # (level, operator index) of each supporter
-        done: set[int] = set(state)
-        open_facts = self.goal.tolist()
-        while open_facts:
-            fact = open_facts.pop()
-            if fact in done:
-                continue
-            done.add(fact)
-            supporter, supporter_level = self.best_supporter(fact, cost, level, action_cost)
-            steps.add((supporter_level, self.operator_index[supporter]))
-            open_facts += self.pre_rows[supporter]
-        real = self.task.operators                 # axioms are not part of the plan
-        plan = [real[index] for _, index in sorted(steps) if index < len(real)]
-        used = sorted({index for _, index in steps})
-        return plan, float(self.operator_cost[used].sum())
+    def fact_costs(self, state: State, additive: bool,
+                   forbidden: int = NO_FACT) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(cost, level, best supporter) arrays of every fact of the task, *true* left out,
+        with the exploration run to the end rather than stopped at the goal."""
+        cost, level, supporter = self.explore(state, additive, forbidden, to_end=True)
+        return (np.asarray(cost, dtype=np.float64)[:-1], np.asarray(level)[:-1],
+                np.asarray(supporter)[:-1])
 
 
-class HMax(Heuristic):
+class Relaxation(Heuristic):
+    """What h_max, h_add and h_FF share: the relaxed task and its propagation."""
+
+    def __init__(self, task: Task) -> None:
+        super().__init__(task)
+        self.propagation = Propagation(task)
+
+
+class HMax(Relaxation):
     """h_max: the cost of the most expensive goal fact (Bonet & Geffner 2001). Admissible."""
 
     name = "max"
     admissible = True
 
-    def __init__(self, task: Task) -> None:
-        super().__init__(task)
-        self.relaxed = RelaxedTask(task)
-
     def __call__(self, state: State) -> float:
-        cost, _, _ = self.relaxed.fact_costs(state, np.maximum)
-        return float(cost[self.relaxed.goal].max(initial=0.0))
+        cost, _, _ = self.propagation.explore(state, additive=False)
+        return float(max((cost[fact] for fact in self.propagation.goal), default=0.0))
 
 
-class HAdd(Heuristic):
+class HAdd(Relaxation):
     """h_add: the sum of the goal facts' costs, HSP's heuristic (Bonet & Geffner 2001)."""
 
     name = "add"
 
-    def __init__(self, task: Task) -> None:
-        super().__init__(task)
-        self.relaxed = RelaxedTask(task)
-
     def __call__(self, state: State) -> float:
-        cost, _, _ = self.relaxed.fact_costs(state, np.add)
-        return float(cost[self.relaxed.goal].sum())
+        cost, _, _ = self.propagation.explore(state, additive=True)
+        return float(sum(cost[fact] for fact in self.propagation.goal))
 
 
-class HFF(Heuristic):
+class HFF(Relaxation):
     """h_FF: the cost of a relaxed plan, with its helpful actions (Hoffmann & Nebel 2001)."""
 
     name = "ff"
 
-    def __init__(self, task: Task) -> None:
-        super().__init__(task)
-        self.relaxed = RelaxedTask(task)
+    def plan_and_cost(self, state: State) -> tuple[list[Operator], float]:
+        """The relaxed plan in a valid order, and its cost (``([], inf)``: unreachable).
+
+        The plan lists operators by level (that of the facts they support, less one), so
+        each one comes after the supporters of its preconditions. An operator whose
+        conditional effects are needed at different levels is listed once per level; its
+        cost, like every operator's, counts once. Axioms cost nothing and are not listed.
+        """
+        cost, level, supporter = self.propagation.explore(state, additive=True)
+        if not self.propagation.reaches_goal(cost):
+            return [], math.inf
+        steps = sorted(set(self.propagation.plan_steps(level, supporter)))
+        operators = self.task.operators
+        plan = [operators[index] for _, index in steps if index != AXIOM]
+        return plan, float(sum(operators[index].cost for index in {i for _, i in steps}
+                               if index != AXIOM))
 
     def relaxed_plan(self, state: State) -> list[Operator]:
         """The relaxed plan h_FF counts: applied in order, ignoring deletes, it reaches the
         goal from ``state`` (empty if the goal is unreachable or already true)."""
-        return self.relaxed.relaxed_plan(state)[0]
+        return self.plan_and_cost(state)[0]
 
     def __call__(self, state: State) -> float:
-        return self.relaxed.relaxed_plan(state)[1]
+        return self.plan_and_cost(state)[1]
 
     def evaluate(self, state: State) -> tuple[float, list[Operator]]:
         """h_FF and the helpful actions: the relaxed plan's operators applicable in ``state``,
         in plan order."""
-        plan, value = self.relaxed.relaxed_plan(state)
+        plan, value = self.plan_and_cost(state)
         return value, list(dict.fromkeys(op for op in plan if op.applicable(state)))

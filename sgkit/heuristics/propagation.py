@@ -1,0 +1,216 @@
+"""The relaxed heuristics' inner loops: cost propagation and relaxed-plan extraction (thesis 2.3).
+
+This module holds the two functions every relaxed heuristic spends its time in, written
+once, as plain loops that read like the textbook: :func:`explore` (Dijkstra over facts with
+per-action counters of unmet preconditions) and :func:`relaxed_plan_steps` (FF's walk back
+from the goals through best supporters). It does not import numba. The same function objects
+run in two *tiers* (:mod:`.relaxation` picks one):
+
+* **plain Python**, on a :class:`RelaxedTask` of Python lists: no start-up cost, and list
+  indexing is several times faster than numpy's scalar indexing, which is what these loops
+  do; a student can step through them in a debugger;
+* **compiled**, the same functions given to ``numba.njit`` (:mod:`.compiled`) and run on
+  the numpy form of the same task (:meth:`RelaxedTask.as_arrays`), for large tasks and long
+  searches.
+
+The loops never build an array themselves: they copy the templates the task carries
+(``relaxed.unreached.copy()``...), so a list task gives lists and an array task arrays, and
+the code is identical in both tiers.
+"""
+
+from __future__ import annotations
+
+from heapq import heappop, heappush
+from typing import NamedTuple
+
+import numpy as np
+
+from ..grounding.task import Task
+
+NO_FACT = -1         # ``forbidden`` when no fact is forbidden
+AXIOM = -1           # the operator of an axiom's relaxed action: it is no operator
+
+
+class RelaxedTask(NamedTuple):
+    """The relaxed task as flat integer sequences, the form the loops read.
+
+    Relaxed actions are numbered 0..n-1. Facts are the task's, plus one more, *true*,
+    numbered ``len(task.facts)``: the precondition of the actions without any, so that they
+    fire like the others when it leaves the queue, where every search starts. Lists per
+    action or per fact are stored one after the other, with a start index each (compressed
+    sparse rows): the preconditions of action ``a`` are
+    ``pre_facts[pre_start[a]:pre_start[a + 1]]``, and likewise ``add_facts`` (the facts it
+    adds), ``users`` (per fact: the actions that have it as a precondition) and
+    ``achievers`` (per fact: the actions adding it). The last five fields are the initial
+    values of the loops' working arrays. Every field is a Python list (plain tier) or a
+    numpy array (compiled tier).
+    """
+
+    pre_start: list
+    pre_facts: list
+    add_start: list
+    add_facts: list
+    user_start: list
+    users: list
+    achiever_start: list
+    achievers: list
+    cost: list           # float, per action
+    operator: list       # per action: its index in task.operators, or AXIOM
+    goal: list           # the goal facts, sorted
+    pre_count: list      # per action: its number of preconditions (*true* counted)
+    unreached: list      # per fact: inf, the cost of a fact not reached
+    zero_level: list     # per fact: 0
+    no_supporter: list   # per fact: -1
+    unset: list          # per fact: False
+
+    @property
+    def n_facts(self) -> int:
+        """The task's facts, *true* not counted."""
+        return len(self.user_start) - 2
+
+    def preconditions(self, action: int) -> list[int]:
+        """The task's facts ``action`` requires (*true* left out)."""
+        pre = self.pre_facts[self.pre_start[action]:self.pre_start[action + 1]]
+        return [int(fact) for fact in pre if fact != self.n_facts]
+
+    def achievers_of(self, fact: int) -> list[int]:
+        return [int(a) for a in
+                self.achievers[self.achiever_start[fact]:self.achiever_start[fact + 1]]]
+
+    def as_arrays(self) -> RelaxedTask:
+        """The same task as numpy arrays, what the compiled loops take."""
+        return RelaxedTask(*(np.array(field, dtype=np.float64 if name in ("cost", "unreached")
+                                      else np.bool_ if name == "unset" else np.int64)
+                             for name, field in zip(self._fields, self)))
+
+
+def by_row(rows: list[list[int]]) -> tuple[list[int], list[int]]:
+    """``(start, items)``: the lists ``rows`` stored one after the other."""
+    start = [0]
+    for row in rows:
+        start.append(start[-1] + len(row))
+    return start, [item for row in rows for item in row]
+
+
+def relaxed_task(task: Task) -> RelaxedTask:
+    """Build the relaxed actions of ``task`` (as lists): one per operator effect, one per
+    axiom (``task.relaxed_operators``: the operators, then the axioms at cost 0).
+
+    An operator's own adds come with its precondition, each conditional effect with the
+    precondition and the effect's condition; effects that add nothing are left out. The
+    actions of one operator are listed by decreasing number of preconditions: the order in
+    which ties between them are broken, kept from sgkit's earlier numpy version.
+    """
+    true = len(task.facts)
+    n_operators = len(task.operators)
+    pres: list[list[int]] = []
+    adds: list[list[int]] = []
+    cost: list[float] = []
+    operator: list[int] = []
+    for index, op in enumerate(task.relaxed_operators):
+        effects = [(op.pre, op.add)] + [(op.pre | e.pre, e.add) for e in op.conditional]
+        for pre, add in sorted(effects, key=lambda effect: -len(effect[0])):
+            if add:
+                pres.append(sorted(pre) or [true])
+                adds.append(sorted(add))
+                cost.append(float(op.cost))
+                operator.append(index if index < n_operators else AXIOM)
+    n_facts = len(task.facts) + 1
+    users: list[list[int]] = [[] for _ in range(n_facts)]
+    achievers: list[list[int]] = [[] for _ in range(n_facts)]
+    for action, (pre, add) in enumerate(zip(pres, adds)):
+        for fact in pre:
+            users[fact].append(action)
+        for fact in add:
+            achievers[fact].append(action)
+    return RelaxedTask(*by_row(pres), *by_row(adds), *by_row(users), *by_row(achievers),
+                       cost, operator, sorted(task.goal), [len(pre) for pre in pres],
+                       [float("inf")] * n_facts, [0] * n_facts, [-1] * n_facts,
+                       [False] * n_facts)
+
+
+def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
+    """Every fact's relaxed cost from ``state``: h_add's (``additive``) or h_max's.
+
+    Returns (cost, level, best supporter) per fact, *true* included: ``inf``, 0 and -1 for
+    a fact not reached. Stops once every fact of ``goal`` has left the queue (the facts
+    still queued then may lack their final cost). No action may add ``forbidden``
+    (``NO_FACT``: none is forbidden), which is how landmarks are found.
+
+    Facts leave a priority queue cheapest first, ordered by (cost, level), so a fact's cost
+    is final when it leaves. An action *fires* when its last precondition leaves the queue,
+    and offers each fact it adds its cost and level (one more than its preconditions'
+    highest). An offer that is cheaper, or as cheap but of lower level, replaces the fact's
+    queue entry (the old entry stays and is skipped when popped); a tie in both keeps the
+    achiever that comes first. No tie comes after a fact has left the queue: its achievers'
+    preconditions have a lower (cost, level), so they left before.
+    """
+    n_facts = len(relaxed.user_start) - 1                    # with the fact *true*, the last
+    cost = relaxed.unreached.copy()
+    level = relaxed.zero_level.copy()
+    supporter = relaxed.no_supporter.copy()
+    unmet = relaxed.pre_count.copy()                         # preconditions not reached
+    settled = relaxed.unset.copy()
+    goal_left = relaxed.unset.copy()
+    for fact in goal:
+        goal_left[fact] = True
+    n_goals_left = len(goal)
+    queue = [(0.0, 0, fact) for fact in state]               # (cost, level, fact)
+    queue.append((0.0, 0, n_facts - 1))
+    for _, _, fact in queue:
+        cost[fact] = 0.0
+    while queue and n_goals_left > 0:
+        fact_cost, fact_level, fact = heappop(queue)         # the cheapest fact left
+        if settled[fact] or fact_cost > cost[fact] or fact_level > level[fact]:
+            continue                                         # an older, dearer entry
+        settled[fact] = True
+        if goal_left[fact]:
+            goal_left[fact] = False
+            n_goals_left -= 1
+        for i in range(relaxed.user_start[fact], relaxed.user_start[fact + 1]):
+            action = relaxed.users[i]
+            unmet[action] -= 1
+            if unmet[action] > 0:
+                continue
+            pre_cost, pre_level = 0.0, 0                     # the action fires
+            for j in range(relaxed.pre_start[action], relaxed.pre_start[action + 1]):
+                pre = relaxed.pre_facts[j]
+                pre_cost = pre_cost + cost[pre] if additive else max(pre_cost, cost[pre])
+                pre_level = max(pre_level, level[pre])
+            offer_cost, offer_level = pre_cost + relaxed.cost[action], pre_level + 1
+            for j in range(relaxed.add_start[action], relaxed.add_start[action + 1]):
+                added = relaxed.add_facts[j]
+                if added == forbidden:
+                    continue
+                if offer_cost < cost[added] or (offer_cost == cost[added]
+                                                and offer_level < level[added]):
+                    cost[added], level[added] = offer_cost, offer_level
+                    supporter[added] = action
+                    heappush(queue, (offer_cost, offer_level, added))
+                elif (offer_cost == cost[added] and offer_level == level[added]
+                      and action < supporter[added]):
+                    supporter[added] = action
+    return cost, level, supporter
+
+
+def relaxed_plan_steps(relaxed: RelaxedTask, level, supporter) -> list[tuple[int, int]]:
+    """FF's relaxed plan: the best supporters of the goal facts, of their preconditions,
+    and so on back to the state (whose facts have no supporter), each fact once.
+
+    Returns (level, operator) per supporter, the level being that of its preconditions,
+    one less than the fact's; an operator may appear once per level it is needed at.
+    """
+    opened = relaxed.unset.copy()
+    steps = []
+    open_facts = list(relaxed.goal)
+    while open_facts:
+        fact = open_facts.pop()
+        if opened[fact]:
+            continue
+        opened[fact] = True
+        action = supporter[fact]
+        if action >= 0:
+            steps.append((level[fact] - 1, relaxed.operator[action]))
+            for i in range(relaxed.pre_start[action], relaxed.pre_start[action + 1]):
+                open_facts.append(relaxed.pre_facts[i])
+    return steps
