@@ -58,6 +58,8 @@ class RelaxedTask(NamedTuple):
     operator: list       # per action: its index in task.operators, or AXIOM
     goal: list           # the goal facts, sorted
     pre_count: list      # per action: its number of preconditions (*true* counted)
+    nothing_paid: list   # per action: 0.0
+    no_level: list       # per action: 0
     unreached: list      # per fact: inf, the cost of a fact not reached
     zero_level: list     # per fact: 0
     no_supporter: list   # per fact: -1
@@ -79,7 +81,7 @@ class RelaxedTask(NamedTuple):
 
     def as_arrays(self) -> RelaxedTask:
         """The same task as numpy arrays, what the compiled loops take."""
-        return RelaxedTask(*(np.array(field, dtype=np.float64 if name in ("cost", "unreached")
+        return RelaxedTask(*(np.array(field, dtype=np.float64 if name in ("cost", "nothing_paid", "unreached")
                                       else np.bool_ if name == "unset" else np.int64)
                              for name, field in zip(self._fields, self)))
 
@@ -125,6 +127,7 @@ def relaxed_task(task: Task) -> RelaxedTask:
             achievers[fact].append(action)
     return RelaxedTask(*by_row(pres), *by_row(adds), *by_row(users), *by_row(achievers),
                        cost, operator, sorted(task.goal), [len(pre) for pre in pres],
+                       [0.0] * len(pres), [0] * len(pres),
                        [float("inf")] * n_facts, [0] * n_facts, [-1] * n_facts,
                        [False] * n_facts)
 
@@ -138,19 +141,26 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
     (``NO_FACT``: none is forbidden), which is how landmarks are found.
 
     Facts leave a priority queue cheapest first, ordered by (cost, level), so a fact's cost
-    is final when it leaves. An action *fires* when its last precondition leaves the queue,
-    and offers each fact it adds its cost and level (one more than its preconditions'
-    highest). An offer that is cheaper, or as cheap but of lower level, replaces the fact's
-    queue entry (the old entry stays and is skipped when popped); a tie in both keeps the
-    achiever that comes first. No tie comes after a fact has left the queue: its achievers'
-    preconditions have a lower (cost, level), so they left before.
+    is final when it leaves. Each action accumulates what its preconditions cost as they
+    leave, the sum (h_add) and the highest level; for h_max the dearest is simply the last
+    to leave. It *fires* when its last precondition leaves the queue, and offers each fact
+    it adds its cost and level (one more than its preconditions' highest). An offer that is
+    cheaper, or as cheap but of lower level, replaces the fact's queue entry (the old entry
+    stays and is skipped when popped); a tie in both keeps the achiever that comes first.
+    No tie comes after a fact has left the queue: its achievers' preconditions have a
+    lower (cost, level), so they left before.
     """
-    n_facts = len(relaxed.user_start) - 1                    # with the fact *true*, the last
+    users, user_start = relaxed.users, relaxed.user_start
+    add_facts, add_start = relaxed.add_facts, relaxed.add_start
+    action_cost = relaxed.cost
+    n_facts = len(user_start) - 1                            # with the fact *true*, the last
     cost = relaxed.unreached.copy()
     level = relaxed.zero_level.copy()
     supporter = relaxed.no_supporter.copy()
-    unmet = relaxed.pre_count.copy()                         # preconditions not reached
     settled = relaxed.unset.copy()
+    unmet = relaxed.pre_count.copy()                         # per action: preconditions left
+    pre_cost = relaxed.nothing_paid.copy()                   # per action: their costs' sum
+    pre_level = relaxed.no_level.copy()                      # per action: their top level
     goal_left = relaxed.unset.copy()
     for fact in goal:
         goal_left[fact] = True
@@ -161,33 +171,33 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
         cost[fact] = 0.0
     while queue and n_goals_left > 0:
         fact_cost, fact_level, fact = heappop(queue)         # the cheapest fact left
-        if settled[fact] or fact_cost > cost[fact] or fact_level > level[fact]:
+        if settled[fact]:
             continue                                         # an older, dearer entry
         settled[fact] = True
         if goal_left[fact]:
             goal_left[fact] = False
             n_goals_left -= 1
-        for i in range(relaxed.user_start[fact], relaxed.user_start[fact + 1]):
-            action = relaxed.users[i]
-            unmet[action] -= 1
-            if unmet[action] > 0:
+        for i in range(user_start[fact], user_start[fact + 1]):
+            action = users[i]
+            pre_cost[action] += fact_cost
+            if fact_level > pre_level[action]:
+                pre_level[action] = fact_level
+            left = unmet[action] - 1
+            unmet[action] = left
+            if left > 0:
                 continue
-            pre_cost, pre_level = 0.0, 0                     # the action fires
-            for j in range(relaxed.pre_start[action], relaxed.pre_start[action + 1]):
-                pre = relaxed.pre_facts[j]
-                pre_cost = pre_cost + cost[pre] if additive else max(pre_cost, cost[pre])
-                pre_level = max(pre_level, level[pre])
-            offer_cost, offer_level = pre_cost + relaxed.cost[action], pre_level + 1
-            for j in range(relaxed.add_start[action], relaxed.add_start[action + 1]):
-                added = relaxed.add_facts[j]
+            offer_cost = action_cost[action] + (pre_cost[action] if additive else fact_cost)
+            offer_level = pre_level[action] + 1              # the action fires
+            for j in range(add_start[action], add_start[action + 1]):
+                added = add_facts[j]
                 if added == forbidden:
                     continue
-                if offer_cost < cost[added] or (offer_cost == cost[added]
-                                                and offer_level < level[added]):
+                known = cost[added]
+                if offer_cost < known or (offer_cost == known and offer_level < level[added]):
                     cost[added], level[added] = offer_cost, offer_level
                     supporter[added] = action
                     heappush(queue, (offer_cost, offer_level, added))
-                elif (offer_cost == cost[added] and offer_level == level[added]
+                elif (offer_cost == known and offer_level == level[added]
                       and action < supporter[added]):
                     supporter[added] = action
     return cost, level, supporter

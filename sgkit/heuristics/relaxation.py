@@ -142,6 +142,8 @@ class Propagation:
                 to_end: bool = False) -> tuple:
         """(cost, level, supporter) per fact from ``state`` (lists or arrays, *true*
         last), until the goal facts (``to_end``: all facts) have their costs."""
+        if not self.compiled and self.spent > COMPILE_AFTER and JIT != "0":
+            self.compile()
         goal = self.every_fact if to_end else self.relaxed.goal
         if self.compiled:
             state_array = np.fromiter(state, dtype=np.int64, count=len(state))
@@ -149,8 +151,6 @@ class Propagation:
         start = perf_counter()
         result = propagation.explore(self.relaxed, state, goal, additive, forbidden)
         self.spent += perf_counter() - start
-        if self.spent > COMPILE_AFTER and JIT != "0":
-            self.compile()
         return result
 
     def plan_steps(self, level, supporter) -> list[tuple[int, int]]:
