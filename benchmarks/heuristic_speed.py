@@ -1,4 +1,4 @@
-"""h_FF evaluations per CPU second: the numpy layer sweep against the loops, in both tiers (issue 12).
+"""h_FF evaluations per CPU second: the numpy sweep against the loops in both tiers (issue 12).
 
 ``planner_speed.py`` times whole processes by the wall clock, which a busy machine
 inflates; this script isolates the heuristic. On the states of random walks from the
@@ -25,7 +25,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from relaxation_equivalence import PDDLGYM, TASKOGRAPHY, numpy_version, walk_states  # noqa: E402
+from relaxation_equivalence import (PDDLGYM, TASKOGRAPHY, header, numpy_version,  # noqa: E402
+                                    walk_states)
 from sgkit.domains import blocks, pddlgym  # noqa: E402
 from sgkit.grounding import Task, ground  # noqa: E402
 from sgkit.heuristics import relaxation  # noqa: E402
@@ -79,6 +80,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="CPU seconds after which no further pass starts")
     args = parser.parse_args(argv)
     old = numpy_version()
+    print(header("heuristic_speed.py", argv))
     print("| group | problem | operators | states | numpy sweep evaluations/s | "
           "plain Python loops | compiled loops | plain / numpy | compiled / numpy |\n"
           "|---|---|---|---|---|---|---|---|---|")

@@ -20,14 +20,17 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
 import random
 import subprocess
 import sys
 import tempfile
 from collections.abc import Callable, Iterator
 from functools import partial
+from datetime import datetime, timezone
 from pathlib import Path
 
+from sgkit.bench.runner import machine
 from sgkit.domains import blocks, pddlgym
 from sgkit.domains.pddlgym import load
 from sgkit.domains.sgplan import sgplan_domain
@@ -52,6 +55,15 @@ SGPLAN_CODES = ("PClP", "P2P", "PHeP", "PCoP", "SaP")    # the SGPlan domain's c
 IPC = ROOT / "tests" / "data" / "ipc"                     # incl. derived predicates
 TASKOGRAPHY = ROOT / "data" / "taskography"
 TASKOGRAPHY_TASKS = (("taskographyv2tiny10", 2), ("taskographyv3tiny10bagslots10", 1))
+
+
+def header(script: str, argv: list[str] | None) -> str:
+    """The first lines of a report: the command that wrote it, when, where, at what load."""
+    command = " ".join(["python", f"benchmarks/{script}", *(sys.argv[1:] if argv is None
+                                                             else argv)])
+    return (f"Written by `{command}` on {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, "
+            f"{machine()}; load average (1, 5, 15 min) "
+            f"{[round(x, 2) for x in os.getloadavg()]} at the start.\n")
 
 
 def numpy_version() -> object:
@@ -155,6 +167,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="the loops' tier compared with the numpy version")
     args = parser.parse_args(argv)
     relaxation.JIT = "0" if args.tier == "plain" else ""    # plain: never compile
+    print(header("relaxation_equivalence.py", argv))
     old = numpy_version()
     rows = []
     prefixes = tuple(args.only.split(",")) if args.only else ("",)

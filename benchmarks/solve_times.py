@@ -24,6 +24,10 @@ import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from relaxation_equivalence import header  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 PDDLGYM = ROOT / "tests" / "data" / "external" / "pddlgym" / "pddl"
 LOGISTICS = [(PDDLGYM / "manylogistics.pddl", PDDLGYM / "manylogistics_test" / f"problem{n}.pddl")
@@ -57,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=1, help="runs per cell (medians)")
     args = parser.parse_args(argv)
     problems = ([DEMO] if args.demo else []) + LOGISTICS
+    print(header("solve_times.py", argv))
     print("| problem | search | tree | result | length | expanded | search s | wall s | "
           "CPU s |\n|---|---|---|---|---|---|---|---|---|")
     for domain, problem in problems:

@@ -41,7 +41,7 @@ class RelaxedTask(NamedTuple):
     sparse rows): the preconditions of action ``a`` are
     ``pre_facts[pre_start[a]:pre_start[a + 1]]``, and likewise ``add_facts`` (the facts it
     adds), ``users`` (per fact: the actions that have it as a precondition) and
-    ``achievers`` (per fact: the actions adding it). The last five fields are the initial
+    ``achievers`` (per fact: the actions adding it). The last seven fields are the initial
     values of the loops' working arrays. Every field is a Python list (plain tier) or a
     numpy array (compiled tier).
     """
@@ -81,8 +81,9 @@ class RelaxedTask(NamedTuple):
 
     def as_arrays(self) -> RelaxedTask:
         """The same task as numpy arrays, what the compiled loops take."""
-        return RelaxedTask(*(np.array(field, dtype=np.float64 if name in ("cost", "nothing_paid", "unreached")
-                                      else np.bool_ if name == "unset" else np.int64)
+        kinds = {"cost": np.float64, "nothing_paid": np.float64, "unreached": np.float64,
+                 "unset": np.bool_}
+        return RelaxedTask(*(np.array(field, dtype=kinds.get(name, np.int64))
                              for name, field in zip(self._fields, self)))
 
 
