@@ -5,11 +5,11 @@ process with ``PYTHONPATH`` set to each ``--tree`` given (a checkout: main's, sa
 branch's), and reports solved or not, the plan length, expansions, the search time sgkit
 reports, and the child's wall clock and CPU time (user + system, from ``getrusage``). The
 problems default to PDDLGym's ``manylogistics`` test problems 40-42, the ones issue 12 says
-the default planner did not solve within 30 s; ``--demo`` adds make demo's 12-block problem,
-where start-up dominates. Prints a Markdown table.
+the default planner did not solve within 30 s; ``--problems demo`` is make demo's 12-block
+problem, where start-up dominates. Prints a Markdown table.
 
 Run: ``python benchmarks/solve_times.py --tree /path/to/main --tree . [--timeout 30]
-[--searches lazy-gbfs,lama] [--demo] [--runs N]``.
+[--searches lazy-gbfs,lama] [--problems demo,40,41,42] [--runs N]``.
 """
 
 from __future__ import annotations
@@ -30,10 +30,11 @@ from relaxation_equivalence import header  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PDDLGYM = ROOT / "tests" / "data" / "external" / "pddlgym" / "pddl"
-LOGISTICS = [(PDDLGYM / "manylogistics.pddl", PDDLGYM / "manylogistics_test" / f"problem{n}.pddl")
-             for n in (40, 41, 42)]
-DEMO = (ROOT / "sgkit" / "data" / "blocks" / "domain.pddl",
-        ROOT / "sgkit" / "data" / "blocks" / "demo.pddl")
+PROBLEMS = {"demo": (ROOT / "sgkit" / "data" / "blocks" / "domain.pddl",
+                     ROOT / "sgkit" / "data" / "blocks" / "demo.pddl"),
+            **{str(n): (PDDLGYM / "manylogistics.pddl",
+                        PDDLGYM / "manylogistics_test" / f"problem{n}.pddl")
+               for n in (40, 41, 42)}}
 
 
 def run(tree: Path, domain: Path, problem: Path, search: str, timeout: float) -> dict:
@@ -57,10 +58,11 @@ def main(argv: list[str] | None = None) -> int:
                         required=True, help="a checkout to run sgkit from (repeatable)")
     parser.add_argument("--timeout", type=float, default=30.0)
     parser.add_argument("--searches", default="lazy-gbfs,lama")
-    parser.add_argument("--demo", action="store_true", help="also make demo's problem")
+    parser.add_argument("--problems", default="40,41,42",
+                        help="of demo (make demo's) and 40, 41, 42 (manylogistics test)")
     parser.add_argument("--runs", type=int, default=1, help="runs per cell (medians)")
     args = parser.parse_args(argv)
-    problems = ([DEMO] if args.demo else []) + LOGISTICS
+    problems = [PROBLEMS[name] for name in args.problems.split(",")]
     print(header("solve_times.py", argv))
     print("| problem | search | tree | result | length | expanded | search s | wall s | "
           "CPU s |\n|---|---|---|---|---|---|---|---|---|")
