@@ -50,7 +50,8 @@ actions, and lets the plan be listed level by level.
 **Two tiers, one code** (:class:`Propagation`). The loops of :mod:`.propagation` run as
 plain Python on lists while a search is short, because importing numba and loading its
 cached machine code costs about a second of CPU, more than a small problem's whole search.
-Once a heuristic has spent ``COMPILE_AFTER`` seconds in them, or at once if the task has
+Once a heuristic has spent ``COMPILE_AFTER`` seconds of CPU in them (CPU, not the wall
+clock, so that a busy machine does not change the tier), or at once if the task has
 more than ``COMPILE_LARGER_THAN`` relaxed actions, the same functions run compiled by numba
 (:mod:`.compiled`) on arrays: the values are identical, only the speed changes. The
 environment variable ``SGKIT_JIT`` forces a tier: ``0`` plain Python only (numba never
@@ -62,7 +63,7 @@ from __future__ import annotations
 
 import math
 import os
-from time import perf_counter
+from time import process_time
 
 import numpy as np
 
@@ -72,7 +73,7 @@ from .base import Heuristic
 from .propagation import AXIOM, NO_FACT, relaxed_task
 
 JIT = os.environ.get("SGKIT_JIT", "")    # "0": plain Python, "1": compiled, else tiered
-COMPILE_AFTER = 0.3                      # seconds in the plain loops before compiling
+COMPILE_AFTER = 0.3                      # CPU seconds in the plain loops before compiling
 COMPILE_LARGER_THAN = 20_000             # relaxed actions: compile from the start
 
 
@@ -148,9 +149,9 @@ class Propagation:
         if self.compiled:
             state_array = np.fromiter(state, dtype=np.int64, count=len(state))
             return self.loops.explore(self.relaxed, state_array, goal, additive, forbidden)
-        start = perf_counter()
+        start = process_time()
         result = propagation.explore(self.relaxed, state, goal, additive, forbidden)
-        self.spent += perf_counter() - start
+        self.spent += process_time() - start
         return result
 
     def plan_steps(self, level, supporter) -> list[tuple[int, int]]:
