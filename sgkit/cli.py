@@ -5,6 +5,11 @@ Exit codes are a contract other tools rely on: 0 when the command succeeded (a p
 found, a plan is valid and harms nothing, a file parses), 1 when the answer is "no" (no
 plan within the limits, an invalid or harmful plan), 2 on bad input, with one line on stderr naming file:line:col.
 No Python traceback reaches the user.
+
+Every command runs inside :func:`sgkit.limits.bounded`: a wall-clock limit (``--timeout``,
+counted from the start of :func:`main`, reading and parsing included) and a memory bound
+(``--memory``), stated by :func:`sgkit.options.add_limits` the same way for every command.
+Reaching either is exit 1 with one line that says which and in what phase.
 """
 
 from __future__ import annotations
@@ -12,15 +17,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import sys
 import time
-from contextlib import contextmanager
-from typing import Callable, Iterator, Sequence
+from typing import Callable, NoReturn, Sequence
 
-from .errors import GroundingLimit, PDDLError
-from .options import (Parser, os_error_line, output_file, output_folder, positive_float,
-                      positive_int)
+from .errors import GroundingLimit, PDDLError, UsageError
+from .limits import LimitReached, bounded
+from .options import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_NO, EXIT_OK, Parser,
+                      add_limits, os_error_line, output_file, output_folder, positive_int)
 
 # Start-up is part of every plan's time. sgkit searches in one thread and its numpy code
 # (sgkit.heuristics.relaxation) never calls BLAS, yet numpy's OpenBLAS starts a worker
@@ -36,14 +40,15 @@ GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guida
                     "ag", "policy"]                        # ...and the action baselines
 MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
                 "agenda"]
-EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 EXIT_BROKEN_PIPE = 128 + 13          # what a Unix tool killed by SIGPIPE reports
 #: The options of guided planning and their values when ``--guidance`` is given: without
 #: ``--guidance`` they would be silently ignored, so giving one is a usage error.
 GUIDED_DEFAULTS = {"model": None, "mode": "incremental", "gamma": 0.9, "k": 50, "seed": 0}
-DEFAULT_MEMORY_MB = 4096        # growth of the address space of `plan`, `check` (sgkit plan: ~0.1 GB)
-CHECK_TIMEOUT = 60.0            # seconds `check` may take by default
-EXIT_MARGIN = 0.2               # seconds `check` keeps to stop its child, print and exit
+#: Default wall-clock limits of the commands that read PDDL. A search may legitimately run
+#: long, so `plan` gets ten minutes; reading and checking a file should take seconds. The
+#: long commands (sgplan generate, bench run, train) have no default limit.
+PLAN_TIMEOUT = 600.0
+CHECK_TIMEOUT = 60.0
 
 
 def _print_json(data: dict) -> None:
@@ -52,39 +57,20 @@ def _print_json(data: dict) -> None:
 
 # --- sgkit plan --------------------------------------------------------------------------
 
-@contextmanager
-def memory_bound(megabytes: int) -> Iterator[None]:
-    """Let this process's address space grow by at most ``megabytes``, so that an exploding
-    grounding raises MemoryError (reported as a limit, exit 1) instead of swapping the
-    machine. The bound is on growth, not the total, because tests call :func:`main` in a
-    process that may already hold torch; the previous limit is restored afterwards."""
-    with open("/proc/self/statm") as statm:           # first field: size in pages
-        size = int(statm.read().split()[0]) * resource.getpagesize()
-    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
-    limit = size + megabytes * 2**20
-    if hard != resource.RLIM_INFINITY:
-        limit = min(limit, hard)
-    resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
-    try:
-        yield
-    finally:
-        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
-
-
 def plan_command(args: argparse.Namespace) -> int:
-    with memory_bound(args.memory):
-        return _plan(args)
-
-
-def _plan(args: argparse.Namespace) -> int:
+    """Plan within the limits. The library's own deadlines count from when it starts, a
+    little after :func:`main` does, so in practice the command's limit (counted from the
+    start of :func:`main`) is the one reached; its reason is reported like a result's."""
     start = time.perf_counter()
+    args.report_limit = lambda reason: _report_plan(
+        args, _unsolved(reason), {}, time.perf_counter() - start)
     extra: dict = {}
     _guided_options(args)
     if args.guidance is None:
         from .planner import solve_files
 
         result = solve_files(args.domain, args.problem, strategy=args.search,
-                             heuristic=args.heuristic, timeout=args.timeout,
+                             heuristic=args.heuristic, timeout=args.time_limit,
                              node_limit=args.node_limit)
     else:                                  # guided planning (issue 5)
         from .domains.pddlgym import load
@@ -94,18 +80,29 @@ def _plan(args: argparse.Namespace) -> int:
             from .learning.actions import action_plan
 
             result = action_plan(domain, problem, args.guidance, args.model, args.gamma,
-                                 args.timeout, args.search, args.heuristic)
+                                 args.time_limit, args.search, args.heuristic)
             extra = {"operators_used": result.operators_used,
                      "operators_total": result.operators_total}
         else:                              # PLOI-style planning over object scores
             from .learning.planners import guided_plan
 
             result = guided_plan(domain, problem, args.guidance, args.model, args.mode,
-                                 args.gamma, args.k, args.seed, args.timeout, args.search,
+                                 args.gamma, args.k, args.seed, args.time_limit, args.search,
                                  args.heuristic, args.node_limit)
         extra |= {"objects_used": result.objects_used, "objects_total": result.objects_total,
                   "iterations": result.iterations, "inference_time": result.inference_time}
-    total = time.perf_counter() - start
+    return _report_plan(args, result, extra, time.perf_counter() - start)
+
+
+def _unsolved(reason: str):
+    """The result of a plan stopped at a limit: unsolved, with the reason."""
+    from .search.result import PlanResult
+
+    return PlanResult(False, reason=reason)
+
+
+def _report_plan(args: argparse.Namespace, result, extra: dict, total: float) -> int:
+    """Print a plan result (a plan, or why there is none) and return its exit code."""
     if args.json:
         _print_json({"solved": result.solved, "plan": result.actions, "length": result.length,
                      "cost": result.cost, "expanded": result.expanded,
@@ -175,48 +172,52 @@ def _named_formula(text: str) -> tuple[str, str]:
     """``"fridge-closed=(not (opened fridge1))"`` as its name and formula."""
     name, separator, formula = text.partition("=")
     if not separator or not name.strip() or not formula.strip():
-        raise PDDLError(f"a constraint is written NAME=FORMULA, not '{text}'", "<command line>")
+        raise UsageError(f"argument --final/--always: a constraint is written NAME=FORMULA, "
+                         f"not '{text}'")
     return name.strip(), formula.strip()
 
 
 # --- sgkit check ---------------------------------------------------------------------------
 
 def check_command(args: argparse.Namespace) -> int:
-    """Parse, ground within ``--timeout`` and ``--memory``, and summarise; exit 1 at a limit.
-
-    Grounding runs in a forked child process: the parent waits at most until shortly
-    before the deadline (counted from the start of :func:`main`) and then kills it, so
-    ``check`` never overruns ``--timeout``, not even by the time it would take to free
-    what an exploding grounding had built.
-    """
+    """Parse, ground and summarise; exit 1 at a limit, with what was found before it."""
     from .domains.pddlgym import load
+    from .grounding import ground
     from .pddl import typecheck
     from .pddl.lexer import read_sexpr
     from .pddl.parser import Parser, read_text
 
+    summary: dict = {}
+    warnings: list[str] = []
+    args.report_limit = lambda reason: _report_check(args, summary, warnings, reason)
     parser = Parser(args.domain)
     domain = parser.domain(read_sexpr(read_text(args.domain), args.domain))
     typecheck.check(domain)
-    summary: dict = {"domain": domain.name, "requirements": list(domain.requirements),
-                     "types": [t.name for t in domain.types],
-                     "predicates": [p.name for p in domain.predicates],
-                     "derived_predicates": sorted(domain.derived_predicates),
-                     "actions": [a.name for a in domain.actions]}
-    warnings = list(parser.warnings)
-    limit = None
+    summary.update(domain=domain.name, requirements=list(domain.requirements),
+                   types=[t.name for t in domain.types],
+                   predicates=[p.name for p in domain.predicates],
+                   derived_predicates=sorted(domain.derived_predicates),
+                   actions=[a.name for a in domain.actions])
+    warnings += parser.warnings
     if args.problem:
         domain, problem = load(args.domain, args.problem)
         summary.update(problem=problem.name, objects=len(problem.objects),
                        init_facts=len(problem.init))
-        remaining = (None if args.timeout is None else
-                     max(0.0, args.timeout - EXIT_MARGIN - (time.perf_counter() - args.started)))
-        kind, value = _ground_in_child(domain, problem, remaining, args.memory)
-        if kind == "internal":
-            raise RuntimeError(value)
-        if kind == "limit":
-            limit = summary["limit"] = value
-        else:
-            summary.update(value)
+        try:
+            task = ground(domain, problem)
+        except GroundingLimit as reached:        # memory while grounding
+            raise LimitReached(reached.reason) from reached
+        summary.update(ground_facts=len(task.facts), ground_operators=len(task.operators),
+                       derived_facts=len(task.derived), axioms=len(task.axioms),
+                       grounding_time=round(task.statistics["ground_time"], 4))
+    return _report_check(args, summary, warnings, None)
+
+
+def _report_check(args: argparse.Namespace, summary: dict, warnings: list[str],
+                  limit: str | None) -> int:
+    """Print what ``check`` found (and the limit that stopped it); the exit code."""
+    if limit is not None:
+        summary["limit"] = limit
     if args.json:
         _print_json({**summary, "warnings": warnings})
     else:
@@ -228,46 +229,6 @@ def check_command(args: argparse.Namespace) -> int:
         if limit is not None:
             print(f"sgkit: {limit}", file=sys.stderr)
     return EXIT_OK if limit is None else EXIT_NO
-
-
-def _ground_in_child(domain, problem, timeout: float | None, memory: int) -> tuple[str, object]:
-    """Ground in a forked process within the limits: ("ok", counts), ("limit", reason) or
-    ("internal", message)."""
-    import multiprocessing
-
-    context = multiprocessing.get_context("fork")
-    receive, send = context.Pipe(duplex=False)
-    child = context.Process(target=_ground_and_send, args=(domain, problem, timeout, memory, send))
-    child.start()
-    send.close()
-    try:
-        if receive.poll(timeout):
-            return receive.recv()
-        return "limit", "timeout while grounding"
-    except EOFError:
-        return "internal", "the grounding process ended without an answer"
-    finally:       # not joined: the kernel tears a big child down while the parent goes on
-        child.kill()
-
-
-def _ground_and_send(domain, problem, timeout: float | None, memory: int, send) -> None:
-    """The child's side of :func:`_ground_in_child`; exits without freeing anything."""
-    from .grounding import ground
-
-    try:
-        with memory_bound(memory):
-            task = ground(domain, problem, timeout)
-            send.send(("ok", {"ground_facts": len(task.facts),
-                              "ground_operators": len(task.operators),
-                              "derived_facts": len(task.derived), "axioms": len(task.axioms),
-                              "grounding_time": round(task.statistics["ground_time"], 4)}))
-    except GroundingLimit as reached:
-        send.send(("limit", reached.reason))
-    except Exception as error:   # reported by the parent as an internal error
-        send.send(("internal", f"{type(error).__name__}: {error}"))
-    finally:
-        send.close()
-        os._exit(0)
 
 
 # --- sgkit sgplan generate -------------------------------------------------------------------
@@ -345,11 +306,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("problem")
     plan.add_argument("--search", default="lazy-gbfs", choices=SEARCH_CHOICES)
     plan.add_argument("--heuristic", default="ff", choices=HEURISTIC_CHOICES)
-    plan.add_argument("--timeout", type=positive_float, default=None,
-                      help="seconds (parse+ground+search)")
+    add_limits(plan, PLAN_TIMEOUT)
     plan.add_argument("--node-limit", type=positive_int, default=None, help="maximum expansions")
-    plan.add_argument("--memory", type=positive_int, default=DEFAULT_MEMORY_MB, metavar="MB",
-                      help=f"memory the command may add (default {DEFAULT_MEMORY_MB} MB)")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
     guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
@@ -374,15 +332,13 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("--always", action="append", default=[], metavar="NAME=FORMULA",
                           help="do-no-harm constraint that must hold in every state")
     validate.add_argument("--json", action="store_true")
+    add_limits(validate, CHECK_TIMEOUT)
     validate.set_defaults(run=validate_command)
 
     check = commands.add_parser("check", help="parse (and ground) PDDL and summarise it")
     check.add_argument("domain")
     check.add_argument("problem", nargs="?")
-    check.add_argument("--timeout", type=positive_float, default=CHECK_TIMEOUT,
-                       help=f"seconds for parsing and grounding (default {CHECK_TIMEOUT:g})")
-    check.add_argument("--memory", type=positive_int, default=DEFAULT_MEMORY_MB, metavar="MB",
-                       help=f"memory the command may add (default {DEFAULT_MEMORY_MB} MB)")
+    add_limits(check, CHECK_TIMEOUT)
     check.add_argument("--json", action="store_true")
     check.set_defaults(run=check_command)
 
@@ -399,6 +355,7 @@ def build_parser() -> argparse.ArgumentParser:
     generate.add_argument("--jobs", type=positive_int, default=1, help="worker processes")
     generate.add_argument("--check", action="store_true",
                           help="also plan every task and validate the plan")
+    add_limits(generate, None)
     generate.set_defaults(run=sgplan_generate_command)
 
     house = commands.add_parser("house", help="building-scale houses of several real rooms")
@@ -409,6 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 help="output folder")
     house_generate.add_argument("--seed", type=int, default=0)
     house_generate.add_argument("--limit", type=positive_int, default=None)
+    add_limits(house_generate, None)
     house_generate.set_defaults(run=house_generate_command)
 
     blocks = commands.add_parser("blocks", help="the Blocks suites of the learning experiments")
@@ -421,6 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
                                       "b: 10-15 and 15-55 (default b)")
     blocks_generate.add_argument("--out", type=output_folder, required=True,
                                  help="output folder")
+    add_limits(blocks_generate, None)
     blocks_generate.set_defaults(run=blocks_generate_command)
 
     prune = commands.add_parser("prune", help="SCRUB-style rule-based pruning of a problem")
@@ -428,10 +387,14 @@ def build_parser() -> argparse.ArgumentParser:
     prune.add_argument("problem")
     prune.add_argument("--out", type=output_file, required=True,
                        help="file for the pruned problem")
+    add_limits(prune, CHECK_TIMEOUT)
     prune.set_defaults(run=prune_command)
 
-    train = commands.add_parser("train", help="train an object-importance model (PLOI, GAT)",
-                                add_help=False)
+    train = commands.add_parser(
+        "train", add_help=False,
+        help="train an object-importance model (PLOI, GAT); limits: --timeout SECONDS "
+             "(default: none), --memory MB (default 4096)")
+    add_limits(train, None)
     train.set_defaults(run=train_command, passthrough=True)     # `sgkit train --help`
 
     bench = commands.add_parser("bench", help="run and report the SGPlan benchmark")
@@ -445,29 +408,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command within its limits. ``argv=None`` means this process's own command
+    line (the ``sgkit`` script): then a command stopped at a limit exits at once, since
+    freeing what it had built can take seconds (a second for a 400-block grounding)."""
     started = time.perf_counter()
     parser = build_parser()
     args, rest = parser.parse_known_args(argv)
-    args.started = started
     if getattr(args, "passthrough", False):     # train and bench parse their own options
         args.arguments = rest
     elif rest:
         parser.error(f"unrecognized arguments: {' '.join(rest)}")
     run: Callable[[argparse.Namespace], int] = args.run
+    stop = (lambda limit: _exit_now(_report_limit(args, limit))) if argv is None else None
     try:
-        code = run(args)
+        with bounded(getattr(args, "time_limit", None), getattr(args, "memory_limit", None),
+                     started, stop):
+            code = run(args)
         sys.stdout.flush()           # a closed pipe shows here, not at interpreter exit
         return code
-    except PDDLError as error:
+    except LimitReached as limit:
+        code = _report_limit(args, limit)
+        if argv is None:
+            _exit_now(code)
+        return code
+    except (PDDLError, UsageError) as error:
         print(f"sgkit: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("sgkit: interrupted", file=sys.stderr)
-        return 130
-    except MemoryError:                         # outside grounding, which reports it itself
-        print(f"sgkit: out of memory (the bound is --memory {getattr(args, 'memory', '?')} MB)",
-              file=sys.stderr)
-        return EXIT_NO
+        return EXIT_INTERRUPTED
     except BrokenPipeError:          # `sgkit check ... | head`: the reader has gone
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_BROKEN_PIPE
@@ -483,6 +452,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as error:  # a bug in sgkit: still one line, and a distinct code
         print(f"sgkit: internal error: {type(error).__name__}: {error}", file=sys.stderr)
         return EXIT_INTERNAL
+
+
+def _report_limit(args: argparse.Namespace, limit: LimitReached) -> int:
+    """Report a command stopped at a limit (as the command's result, for ``plan`` and
+    ``check``; else one line with the limit) and return its exit code, 1."""
+    report = getattr(args, "report_limit", None)
+    if report is not None:
+        return report(limit.reason)
+    bound = f" (the limit is {limit.bound})" if limit.bound else ""
+    print(f"sgkit: stopped: {limit.reason}{bound}", file=sys.stderr)
+    return EXIT_NO
+
+
+def _exit_now(code: int) -> NoReturn:
+    """End the process without freeing its objects (the limit holds to the very end);
+    worker processes it started (``--jobs``) are killed first, not left behind."""
+    if "multiprocessing" in sys.modules:
+        for child in sys.modules["multiprocessing"].active_children():
+            child.kill()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,12 @@
-"""The one exception type users of sgkit catch: a PDDL input that cannot be used.
+"""The exceptions users of sgkit catch: a PDDL input that cannot be used, a command line
+that cannot be run, a grounding stopped at a limit.
 
 Every problem with a PDDL file (bad syntax, unknown names, wrong arity, unsupported
 features) is reported as a :class:`PDDLError` carrying the file, line and column, so that
-the CLI can print one line a person can act on instead of a Python traceback.
+the CLI can print one line a person can act on instead of a Python traceback. A command
+line that asks for something impossible (a constraint not written NAME=FORMULA, an output
+folder that is a file) is a :class:`UsageError`: the same exit code 2, but no PDDL file
+is at fault.
 """
 
 from __future__ import annotations
@@ -26,6 +30,10 @@ class PDDLError(Exception):
             if self.column is not None:
                 where += f":{self.column}"
         return f"{where}: {self.message}"
+
+
+class UsageError(Exception):
+    """Command-line options that cannot be run as given; the message names the option."""
 
 
 class UnsupportedFeature(PDDLError):

@@ -6,9 +6,12 @@ parser of sgkit (``sgkit.cli``, ``sgkit.bench.cli``, ``sgkit train``) is a :clas
 whose error is one line that names the option (argparse's messages start with
 ``argument --name:``). The option types here keep the checks in one place: a limit must be
 positive, and an ``--out`` path gets its parent folders created (one behaviour for every
-``--out``: the same as ``mkdir -p``), or a one-line error when they cannot be.
+``--out``: the same as ``mkdir -p``), or a one-line error when they cannot be. The exit
+codes and the limit options (:func:`add_limits`) are here too, so that every command
+states them one way.
 
-This module imports nothing of sgkit, so any layer may use it.
+This module imports only :mod:`sgkit.limits`, which imports nothing of sgkit, so any layer
+may use it.
 """
 
 from __future__ import annotations
@@ -17,7 +20,12 @@ import argparse
 import sys
 from pathlib import Path
 
-EXIT_BAD_INPUT = 2
+from .limits import DEFAULT_MEMORY_MB, MIN_MEMORY_MB
+
+#: The exit codes of every ``sgkit`` command, a contract other tools rely on: 0 done (a
+#: plan found, a plan valid, a file parses), 1 the answer is "no" (no plan, an invalid
+#: plan, a limit reached), 2 bad input or usage, 3 a bug in sgkit, 130 interrupted.
+EXIT_OK, EXIT_NO, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 
 class Parser(argparse.ArgumentParser):
@@ -28,6 +36,26 @@ class Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_BAD_INPUT)
 
 
+def add_limits(parser: argparse.ArgumentParser, seconds: float | None,
+               flag: str = "--timeout", memory: bool = True) -> None:
+    """The limit options of a command: a wall-clock limit (``args.time_limit``) and a memory
+    bound (``args.memory_limit``), enforced by :func:`sgkit.limits.bounded` around the whole
+    command. ``seconds=None``: no wall-clock limit unless one is given (long commands:
+    ``bench run``, ``train``, ``sgplan generate``). ``memory=False`` for a command whose
+    work runs in child processes that have their own bound (``bench run --memory``)."""
+    default = "none" if seconds is None else f"{seconds:g} s"
+    parser.add_argument(flag, dest="time_limit", type=positive_float, default=seconds,
+                        metavar="SECONDS",
+                        help="wall-clock limit of the whole command, reading, parsing and "
+                             f"grounding included (default: {default}); reached: exit 1 "
+                             "with the reason")
+    if memory:
+        parser.add_argument("--memory", dest="memory_limit", type=megabytes,
+                            default=DEFAULT_MEMORY_MB, metavar="MB",
+                            help="memory the command may add to its address space (default "
+                                 f"{DEFAULT_MEMORY_MB} MB); reached: exit 1 with the reason")
+
+
 def positive_int(text: str) -> int:
     """A count (workers, tasks, nodes): 1 or more."""
     try:
@@ -36,6 +64,14 @@ def positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
+    return value
+
+
+def megabytes(text: str) -> int:
+    """A memory bound in MB: at least :data:`~sgkit.limits.MIN_MEMORY_MB`."""
+    value = positive_int(text)
+    if value < MIN_MEMORY_MB:
+        raise argparse.ArgumentTypeError(f"expected at least {MIN_MEMORY_MB} MB, got {text}")
     return value
 
 

@@ -1,12 +1,18 @@
-"""Shared test fixtures: where the imported public PDDL files live, and the benchmark scripts
-as modules."""
+"""Shared test fixtures: where the imported public PDDL files live, the benchmark scripts
+as modules, and ``sgkit`` run as a user runs it, measured."""
 
 from __future__ import annotations
 
 import importlib.util
+import os
 import random
+import subprocess
 import sys
+import tempfile
+import threading
+import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 
@@ -14,7 +20,8 @@ import pytest
 
 from sgkit.pddl import Domain, Problem, parse_domain, parse_problem
 
-BENCHMARKS = Path(__file__).resolve().parent.parent / "benchmarks"
+ROOT = Path(__file__).resolve().parent.parent
+BENCHMARKS = ROOT / "benchmarks"
 EXTERNAL = Path(__file__).parent / "data" / "external"
 PDDLGYM = EXTERNAL / "pddlgym" / "pddl"
 ALFRED = EXTERNAL / "alfworld" / "alfred.pddl"
@@ -85,3 +92,42 @@ def kitchen() -> tuple[Domain, Callable[..., Problem]]:
           (:init {init})
           (:goal (exists (?o - {wanted} ?r - counter) (and (cool ?o) (in ?o ?r)))))""", domain)
     return domain, task
+
+
+#: The address space of ``python -m sgkit.cli`` when :func:`sgkit.cli.main` starts and
+#: ``--memory`` starts counting (16 MB measured), with room to spare: a run's peak memory
+#: is at most its ``--memory`` plus this.
+START_MB = 64
+
+
+@dataclass
+class Measured:
+    """One ``sgkit`` process: exit code, output, wall time (s) and peak resident memory (MB)."""
+
+    code: int
+    stdout: str
+    stderr: str
+    wall: float
+    peak_mb: float
+
+
+def run_sgkit(args: list[str], cap: float = 600.0) -> Measured:
+    """``python -m sgkit.cli ARGS`` in a fresh process, as a user runs it, measured: the
+    wall time from start to exit, and the peak memory of this process alone (``wait4``'s
+    ``ru_maxrss``, not the maximum over every child the tests ran). Killed after ``cap``
+    seconds, which shows as a negative exit code."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1"}
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        start = time.perf_counter()
+        child = subprocess.Popen([sys.executable, "-m", "sgkit.cli", *args], stdout=out,
+                                 stderr=err, env=env)
+        killer = threading.Timer(cap, child.kill)
+        killer.start()
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - start
+        killer.cancel()
+        child.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        return Measured(child.returncode, out.read().decode(errors="replace"),
+                        err.read().decode(errors="replace"), wall, usage.ru_maxrss / 1024)

@@ -217,7 +217,7 @@ def test_resume_skips_what_is_done(tmp_path, tasks):
 
 
 def bench_command(store: Path, folder: Path) -> list[str]:
-    return [sys.executable, "-m", "sgkit.bench.cli", "run", "--out", str(store),
+    return [sys.executable, "-m", "sgkit.cli", "bench", "run", "--out", str(store),
             "--tasks", str(folder), "--planners", ",".join(PLANNED), "--split",
             ",".join(FILTERS["splits"]), "--task-type", ",".join(FILTERS["task_types"]),
             "--jobs", "2", "--quiet"]

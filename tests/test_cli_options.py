@@ -13,7 +13,7 @@ import pytest
 from sgkit.bench.cli import report_parser, run_parser
 from sgkit.cli import build_parser, main
 from sgkit.learning.training import _train_parser, shipped_model
-from sgkit.options import output_file, output_folder, positive_float, positive_int
+from sgkit.options import megabytes, output_file, output_folder, positive_float, positive_int
 
 ROOT = Path(__file__).resolve().parent.parent
 DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
@@ -40,7 +40,7 @@ def bad_value(action: argparse.Action) -> list[str] | None:
         return [f"{option}=yes"]                    # a flag given a value
     if action.choices:
         return [option, "no-such-choice"]
-    if action.type in (positive_int, positive_float):
+    if action.type in (positive_int, positive_float, megabytes):
         return [option, "0"]
     if action.type in (int, float):
         return [option, "many"]

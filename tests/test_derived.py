@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 
+from conftest import START_MB, run_sgkit
 from sgkit.cli import main
 from sgkit.domains.pddlgym import load
 from sgkit.errors import GroundingLimit, PDDLError
@@ -25,6 +26,7 @@ from sgkit.grounding import ground
 from sgkit.grounding.axioms import DNF_LIMIT, negated_conditions
 from sgkit.grounding.ground import Grounder
 from sgkit.heuristics import HEURISTICS, make_heuristic
+from sgkit.limits import EXIT_MARGIN
 from sgkit.pddl import Atom, parse_domain, parse_problem, write_domain
 from sgkit.planner import solve, solve_task
 from sgkit.validate import validate_plan
@@ -369,16 +371,19 @@ def test_grounding_stops_at_its_timeout(explode):
         ground(*load(*explode), timeout=0.5)
 
 
-def test_check_never_runs_past_its_timeout(explode, capsys):
-    start = time.perf_counter()
-    assert main(["check", *explode, "--timeout", "2", "--json"]) == 1
-    assert time.perf_counter() - start < 2.0
-    assert '"limit": "timeout while grounding"' in capsys.readouterr().out
+def test_check_never_runs_past_its_timeout(explode):
+    """The whole process, as a user runs it, ends within the limit and its stated margin."""
+    done = run_sgkit(["check", *explode, "--timeout", "2", "--json"])
+    assert done.code == 1 and done.wall <= 2 + EXIT_MARGIN, done
+    assert '"limit": "timeout while grounding"' in done.stdout
 
 
-def test_check_reports_running_out_of_memory(explode, capsys):
-    assert main(["check", *explode, "--memory", "200", "--timeout", "120", "--json"]) == 1
-    assert '"limit": "memory while grounding"' in capsys.readouterr().out
+def test_check_reports_running_out_of_memory(explode):
+    """In a process of its own: running out of memory on purpose inside pytest's process
+    could hit an allocation Python cannot recover from."""
+    done = run_sgkit(["check", *explode, "--memory", "200", "--timeout", "120", "--json"])
+    assert done.code == 1 and done.peak_mb <= 200 + START_MB, done
+    assert '"limit": "memory while grounding"' in done.stdout
 
 
 def test_plan_reports_a_grounding_timeout_with_exit_1(explode, capsys):

@@ -5,8 +5,11 @@ Each command parses its own arguments, so ``sgkit.cli`` only has to hand them ov
     sgkit bench run --out runs.jsonl --sample 50 --seed 0 --jobs 2
     sgkit bench report --store runs.jsonl --out benchmarks
 
-Exit codes follow ``sgkit``'s: 0 done, 2 bad input (one line on stderr), 130 interrupted
-(what was finished is in the store; run the same command again to resume).
+Exit codes are ``sgkit``'s (:mod:`sgkit.options`): 0 done, 1 stopped at
+``--total-timeout``, 2 bad input (one line on stderr), 130 interrupted (what was finished
+is in the store; run the same command again to resume). Each run has its own limits
+(``--timeout``, ``--memory``, enforced in its own process); the whole command has none
+unless ``--total-timeout`` is given, since a benchmark legitimately runs for hours.
 """
 
 from __future__ import annotations
@@ -17,13 +20,14 @@ from contextlib import ExitStack
 from functools import partial
 from pathlib import Path
 
-from ..options import Parser, output_file, output_folder, positive_float, positive_int
+from ..limits import bounded
+from ..options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, Parser, add_limits,
+                       output_file, output_folder, positive_float, positive_int)
 from .planners import PLANNERS, planners
 from .store import Store, StoreError
 from ..learning.suites import TASKOGRAPHY_TRAIN
 from .tasks import load_tasks, select, stratified_sample, taskography_tasks
 
-EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
 # Wall-clock seconds per run by suite: the thesis's 10 s on SGPlan; 30 s on Taskography,
 # whose problems are 10-50 times larger (the limit its own benchmark uses for PLOI).
 SUITE_TIMEOUTS = {"sgplan": 10.0, "taskography": 30.0}
@@ -73,6 +77,7 @@ def run_parser() -> argparse.ArgumentParser:
     parser.add_argument("--scheduler", default=None,
                         help="dispatch through the Dask scheduler at this address")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_limits(parser, None, flag="--total-timeout", memory=False)
     return parser
 
 
@@ -81,8 +86,12 @@ def bench_run_command(argv: list[str]) -> int:
     from .cluster import ClusterUnavailable, dask_results
     from .runner import local_results, plan_runs, run_benchmark
 
-    parser = run_parser()
-    args = parser.parse_args(argv)
+    args = run_parser().parse_args(argv)
+    with bounded(args.time_limit, None):
+        return _bench_run(args, argv)
+
+
+def _bench_run(args: argparse.Namespace, argv: list[str]) -> int:
     hold = ExitStack()
     try:
         chosen = planners(args.planners)
@@ -204,6 +213,7 @@ def report_parser() -> argparse.ArgumentParser:
                         help="folder for STORE-NAME.md and figures/ (default: the store's)")
     parser.add_argument("--ablate", default=None,
                         help="planner of the Table 6 ablation (default: fd-dijkstra)")
+    add_limits(parser, None)
     return parser
 
 
@@ -212,6 +222,11 @@ def bench_report_command(argv: list[str]) -> int:
     from .page import write_report
 
     args = report_parser().parse_args(argv)
+    with bounded(args.time_limit, args.memory_limit):
+        return _bench_report(args)
+
+
+def _bench_report(args: argparse.Namespace) -> int:
     if not args.store.is_file():
         print(f"sgkit bench report: no store at {args.store}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -228,10 +243,3 @@ def bench_report_command(argv: list[str]) -> int:
     print(f"wrote {page}")
     return EXIT_OK
 
-
-if __name__ == "__main__":
-    command = {"run": bench_run_command, "report": bench_report_command}
-    if len(sys.argv) < 2 or sys.argv[1] not in command:
-        print("usage: python -m sgkit.bench.cli {run,report} ...", file=sys.stderr)
-        sys.exit(EXIT_BAD_INPUT)
-    sys.exit(command[sys.argv[1]](sys.argv[2:]))

@@ -15,7 +15,7 @@ import time
 from collections.abc import Iterable
 from pathlib import Path
 
-from ...errors import PDDLError
+from ...errors import UsageError
 from ...pddl import write_problem
 from ..sgplan.generate import TaskCheck, plan_check
 from .domain import domain_text, house_domain
@@ -79,9 +79,9 @@ def house_generate_command(out: Path, seed: int = 0, limit: int | None = None) -
     """``sgkit house generate``: write the house task set; the exit code (0)."""
     out = Path(out)
     if limit is not None and limit < 1:
-        raise PDDLError(f"--limit must be a positive number, not {limit}", "<command line>")
+        raise UsageError(f"argument --limit: expected a positive number, got {limit}")
     if out.exists() and not out.is_dir():
-        raise PDDLError("the output folder is a file", str(out))
+        raise UsageError(f"argument --out: {out} is a file, expected a folder")
     start = time.perf_counter()
     specs = write_tasks(out, seed, limit, progress=True)
     houses = len({spec.house for spec in specs})

@@ -1,0 +1,162 @@
+"""Limits that hold (issue 16): every command has a wall-clock limit and a memory bound,
+both covering reading, parsing and grounding, and reaching one is exit 1 with a reason.
+
+The cases are the issue's: a file of 5 MB that is hard to parse, a 400-block problem whose
+grounding outlasts the limit, PDDLGym's ``fridge``. Each runs as a user runs it, in its own
+process (:func:`conftest.run_sgkit`), with a small limit, and the process as a whole must
+end within the limit plus :data:`sgkit.limits.EXIT_MARGIN` and stay under its bound.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import PDDLGYM, START_MB, run_sgkit
+from sgkit.bench.cli import report_parser, run_parser
+from sgkit.cli import build_parser
+from sgkit.domains.blocks import generate
+from sgkit.limits import EXIT_MARGIN, LimitReached, bounded, deadline
+from sgkit.pddl.lexer import read_sexpr
+from sgkit.pddl.writer import write_problem
+
+ROOT = Path(__file__).resolve().parent.parent
+DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
+
+
+@pytest.fixture(scope="module")
+def five_mb(tmp_path_factory) -> str:
+    """A Blocks problem of 5 MB: 2.5 million object names (seconds to parse, ~250 MB)."""
+    path = tmp_path_factory.mktemp("big") / "objects.pddl"
+    path.write_text("(define (problem p) (:domain blocks) (:objects " + "a " * 2_500_000 +
+                    "- block) (:init) (:goal (on a a)))")
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def blocks_400(tmp_path_factory) -> str:
+    """400 blocks: grounding alone takes over 10 s (320,000 operators)."""
+    path = tmp_path_factory.mktemp("blocks") / "blocks-400.pddl"
+    path.write_text(write_problem(generate(400, seed=0)))
+    return str(path)
+
+
+def assert_stopped(done, limit: float, reason: str) -> None:
+    assert done.code == 1, done.stderr
+    assert reason in done.stdout + done.stderr, done.stderr
+    assert "Traceback" not in done.stderr and len(done.stderr.strip().splitlines()) <= 1
+    assert done.wall <= limit + EXIT_MARGIN, f"{done.wall:.2f} s for a limit of {limit} s"
+
+
+# --- the issue's cases, whole processes -------------------------------------------------------
+
+def test_a_file_of_5_mb_of_parentheses_is_refused_at_once(tmp_path):
+    path = tmp_path / "parentheses.pddl"
+    path.write_text("(" * 5_000_000)
+    done = run_sgkit(["plan", str(path), DOMAIN, "--timeout", "5"])
+    assert done.code == 2 and f"{path}:1:201: nested more than 200 levels" in done.stderr
+    assert done.wall <= 5 + EXIT_MARGIN
+
+
+@pytest.mark.parametrize("command", ["plan", "check"])
+def test_parsing_a_5_mb_problem_stops_at_the_timeout(five_mb, command):
+    assert_stopped(run_sgkit([command, DOMAIN, five_mb, "--timeout", "1"]), 1,
+                   "timeout while parsing")
+
+
+def test_parsing_a_5_mb_problem_stops_at_the_memory_bound(five_mb):
+    done = run_sgkit(["plan", DOMAIN, five_mb, "--memory", "128"])
+    assert_stopped(done, 600, "no plan found (memory while parsing)")
+    assert done.peak_mb <= 128 + START_MB
+
+
+def test_grounding_400_blocks_stops_at_the_timeout(blocks_400):
+    done = run_sgkit(["plan", DOMAIN, blocks_400, "--timeout", "2", "--json"])
+    assert_stopped(done, 2, '"reason": "timeout while grounding"')
+
+
+def test_fridge_stops_at_the_timeout(pddlgym_dir):
+    """PDDLGym's fridge problem1 takes seconds to solve: stopped at 1 s, while grounding or
+    searching, not later."""
+    done = run_sgkit(["plan", str(pddlgym_dir / "fridge.pddl"),
+                      str(pddlgym_dir / "fridge" / "problem1.pddl"), "--timeout", "1"])
+    assert_stopped(done, 1, "no plan found (timeout while")
+
+
+@pytest.mark.parametrize("argv", [["validate", DOMAIN, "{big}", DOMAIN],
+                                  ["prune", DOMAIN, "{big}", "--out", "{tmp}/pruned.pddl"],
+                                  ["sgplan", "generate", "--out", "{tmp}/sgplan"],
+                                  ["house", "generate", "--out", "{tmp}/houses"],
+                                  ["train", "--domain", DOMAIN, "--problems", "{big}",
+                                   "--out", "{tmp}/model.pt"]],
+                         ids=["validate", "prune", "sgplan generate", "house generate",
+                              "train"])
+def test_every_command_stops_at_its_timeout(five_mb, tmp_path, argv):
+    """``train`` gets 4 s: it imports torch first, whose C code (a second or two on a busy
+    machine) runs to its end before Python can stop at any limit."""
+    argv = [a.format(big=five_mb, tmp=tmp_path) for a in argv]
+    limit = 4 if argv[0] == "train" else 1
+    done = run_sgkit([*argv, "--timeout", str(limit)])
+    assert_stopped(done, limit, "sgkit: stopped: timeout while")
+    assert f"(the limit is {limit} s)" in done.stderr
+
+
+# --- every command has both options ------------------------------------------------------------
+
+def leaves(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
+    subparsers = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if not subparsers:
+        yield path, parser
+    for name, child in (subparsers[0].choices.items() if subparsers else ()):
+        yield from leaves(child, path + (name,))
+
+
+def test_every_command_has_a_time_limit_and_a_memory_bound():
+    found = {}
+    for path, parser in leaves(build_parser()):
+        if path[0] == "bench":        # bench parses its own options: per run, and in total
+            parser = {"run": run_parser, "report": report_parser}[path[1]]()
+        found[" ".join(path)] = {a.dest: a.option_strings[0] for a in parser._actions
+                                 if a.option_strings}
+    assert {"plan", "check", "validate", "prune", "sgplan generate", "house generate",
+            "blocks generate", "train", "bench run", "bench report"} <= set(found)
+    for name, dests in found.items():
+        assert "time_limit" in dests, name
+        if name != "bench run":                    # its runs have --memory, in their process
+            assert dests.get("memory_limit") == "--memory", name
+    assert found["bench run"]["time_limit"] == "--total-timeout"
+    assert found["bench run"]["memory"] == "--memory"
+
+
+# --- sgkit.limits itself ------------------------------------------------------------------------
+
+def test_the_deadline_stops_the_lexer_and_names_the_phase():
+    text = "(define " + "a " * 3_000_000 + ")"
+    start = time.perf_counter()
+    with pytest.raises(LimitReached, match="timeout while parsing") as stopped:
+        with deadline(0.2):
+            read_sexpr(text)
+    assert time.perf_counter() - start < 2 and stopped.value.bound == "0.2 s"
+
+
+def test_running_out_of_memory_is_a_limit_reached():
+    with pytest.raises(LimitReached, match="memory while running") as stopped:
+        with bounded(None, 128):
+            bytearray(2**30)
+    assert stopped.value.bound == "128 MB" and isinstance(stopped.value.__cause__, MemoryError)
+
+
+def test_a_timer_set_outside_is_put_back():
+    previous = signal.getsignal(signal.SIGALRM)
+    signal.setitimer(signal.ITIMER_REAL, 100)
+    try:
+        with deadline(5):
+            pass
+        remaining, _ = signal.getitimer(signal.ITIMER_REAL)
+        assert 99 < remaining <= 100 and signal.getsignal(signal.SIGALRM) == previous
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
