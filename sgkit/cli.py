@@ -21,29 +21,28 @@ import sys
 import time
 from typing import Callable, NoReturn, Sequence
 
-from .errors import GroundingLimit, PDDLError, UsageError
-from .limits import LimitReached, bounded
-from .options import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_NO, EXIT_OK, Parser,
-                      add_limits, os_error_line, output_file, output_folder, positive_int)
-
 # Start-up is part of every plan's time. sgkit searches in one thread and its numpy code
 # (sgkit.heuristics.relaxation) never calls BLAS, yet numpy's OpenBLAS starts a worker
 # thread per core when imported: on a busy 2-core machine that alone adds ~0.05-0.1 s to
-# `sgkit plan` (benchmarks/planner_speed.py). Set before numpy is first imported; a value
-# the user chose wins.
+# `sgkit plan` (benchmarks/planner_speed.py). Set before numpy is first imported (the
+# registries below import sgkit.search, which imports numpy); a value the user chose wins.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-SEARCH_CHOICES = ["gbfs", "lazy-gbfs", "lama", "astar", "wastar", "ucs", "bfs", "ehc", "idastar",
-                  "hc", "regression"]
-HEURISTIC_CHOICES = ["ff", "add", "max", "goalcount", "cea", "lmcount", "blind"]
-GUIDANCE_CHOICES = ["gnn", "gat", "random", "knn",        # sgkit.learning.guidance.GUIDANCE
-                    "ag", "policy"]                        # ...and the action baselines
-MODE_CHOICES = ["incremental", "one-shot", "top-k", "hierarchical",   # ...planners.MODES
-                "agenda"]
+from .errors import GroundingLimit, PDDLError, UsageError
+from .heuristics import HEURISTICS
+from .learning.names import (ACTION_GUIDANCE, DEFAULT_GAMMA, DEFAULT_K, DEFAULT_MODE, GUIDANCE,
+                             MODES)
+from .limits import LimitReached, bounded, process_age
+from .options import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_NO, EXIT_OK, Parser,
+                      add_limits, os_error_line, output_file, output_folder, positive_int)
+from .planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH
+from .search import SEARCHES
+
 EXIT_BROKEN_PIPE = 128 + 13          # what a Unix tool killed by SIGPIPE reports
 #: The options of guided planning and their values when ``--guidance`` is given: without
 #: ``--guidance`` they would be silently ignored, so giving one is a usage error.
-GUIDED_DEFAULTS = {"model": None, "mode": "incremental", "gamma": 0.9, "k": 50, "seed": 0}
+GUIDED_DEFAULTS = {"model": None, "mode": DEFAULT_MODE, "gamma": DEFAULT_GAMMA, "k": DEFAULT_K,
+                   "seed": 0}
 #: Default wall-clock limits of the commands that read PDDL. A search may legitimately run
 #: long, so `plan` gets ten minutes; reading and checking a file should take seconds. The
 #: long commands (sgplan generate, bench run, train) have no default limit.
@@ -304,22 +303,24 @@ def build_parser() -> argparse.ArgumentParser:
     plan = commands.add_parser("plan", help="find a plan for a PDDL problem")
     plan.add_argument("domain")
     plan.add_argument("problem")
-    plan.add_argument("--search", default="lazy-gbfs", choices=SEARCH_CHOICES)
-    plan.add_argument("--heuristic", default="ff", choices=HEURISTIC_CHOICES)
+    plan.add_argument("--search", default=DEFAULT_SEARCH, choices=SEARCHES,
+                      help=f"search strategy (default {DEFAULT_SEARCH})")
+    plan.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=HEURISTICS,
+                      help=f"heuristic (default {DEFAULT_HEURISTIC}; lama uses its own pair)")
     add_limits(plan, PLAN_TIMEOUT)
     plan.add_argument("--node-limit", type=positive_int, default=None, help="maximum expansions")
     plan.add_argument("--json", action="store_true", help="print one JSON object")
     guided = plan.add_argument_group("planning with object importance (PLOI, thesis 2.4.2a)")
-    guided.add_argument("--guidance", choices=GUIDANCE_CHOICES, default=None)
+    guided.add_argument("--guidance", choices=(*GUIDANCE, *ACTION_GUIDANCE), default=None)
     guided.add_argument("--model", default=None,
                         help="checkpoint for gnn/gat (object) or ag/policy (action) guidance")
-    guided.add_argument("--mode", choices=MODE_CHOICES, default=None,
-                        help="default: incremental")
+    guided.add_argument("--mode", choices=MODES, default=None,
+                        help=f"default: {DEFAULT_MODE}")
     guided.add_argument("--gamma", type=float, default=None,
                         help="threshold decay (incremental, ag) or threshold (one-shot); "
-                             "default 0.9")
+                             f"default {DEFAULT_GAMMA:g}")
     guided.add_argument("--k", type=positive_int, default=None,
-                        help="objects kept by top-k (default 50)")
+                        help=f"objects kept by top-k (default {DEFAULT_K})")
     guided.add_argument("--seed", type=int, default=None, help="seed of random guidance")
     plan.set_defaults(run=plan_command, usage_error=plan.error)
 
@@ -409,9 +410,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one command within its limits. ``argv=None`` means this process's own command
-    line (the ``sgkit`` script): then a command stopped at a limit exits at once, since
-    freeing what it had built can take seconds (a second for a 400-block grounding)."""
-    started = time.perf_counter()
+    line (the ``sgkit`` script): then the limit counts from the start of the process, and
+    a command stopped at a limit exits at once, since freeing what it had built can take
+    seconds (a second for a 400-block grounding)."""
+    started = time.perf_counter() - (process_age() if argv is None else 0.0)
     parser = build_parser()
     args, rest = parser.parse_known_args(argv)
     if getattr(args, "passthrough", False):     # train and bench parse their own options

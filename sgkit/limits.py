@@ -25,6 +25,7 @@ This module imports nothing of sgkit, so any layer may use it.
 
 from __future__ import annotations
 
+import os
 import resource
 import signal
 import time
@@ -40,8 +41,8 @@ DEFAULT_MEMORY_MB = 4096
 #: The least bound that can be kept: importing numpy reserves about 85 MB of address space
 #: (OpenBLAS's buffers), and below that OpenBLAS aborts the process with its own message.
 MIN_MEMORY_MB = 128
-#: Seconds the whole process may take beyond ``--timeout``: the interpreter's start before
-#: the deadline starts counting, and printing the reason and exiting after it.
+#: Seconds the whole process may take beyond ``--timeout``: the wait for the interpreter to
+#: reach a point where it can stop (a C call runs to its end), printing the reason, exiting.
 EXIT_MARGIN = 1.0
 
 #: The phase a limit was hit in, by the innermost sgkit module on the stack (the first
@@ -71,6 +72,16 @@ def phase(frame: FrameType | None) -> str:
                 return name
         frame = frame.f_back
     return "running"
+
+
+def process_age() -> float:
+    """Seconds since this process started (Linux's ``/proc``): the deadline of a command
+    counts the interpreter's start-up and imports too, as a user's stopwatch does."""
+    with open("/proc/self/stat") as stat:          # field 22: start time, in clock ticks
+        ticks = int(stat.read().rpartition(")")[2].split()[19])
+    with open("/proc/uptime") as uptime:
+        now = float(uptime.read().split()[0])
+    return max(0.0, now - ticks / os.sysconf("SC_CLK_TCK"))
 
 
 def _innermost_frame(traceback: TracebackType | None) -> FrameType | None:

@@ -3,22 +3,21 @@
 Hundreds of seeded mutants (bytes deleted, duplicated, swapped, inserted: parentheses,
 ``?``, ``-``, NUL, invalid UTF-8, a byte-order mark; files cut short) of a few domains and
 problems go through ``sgkit check`` and ``sgkit plan`` as a user would run them. Whatever
-the damage, the answer is an exit code of 0, 1 or 2 and never a Python traceback.
-
-Each mutant also gets a generous wall-clock cap, which every mutant here meets today. The
-issue's stricter demands (no run past its ``--timeout`` while parsing and grounding, memory
-under a stated bound) belong to the limits work and are not asserted here.
+the damage, the answer is an exit code of 0, 1 or 2 and never a Python traceback; no run
+goes past its ``--timeout`` (the whole process: within the limit plus
+:data:`sgkit.limits.EXIT_MARGIN`), and none grows past its ``--memory`` (peak resident
+memory at most the bound plus :data:`conftest.START_MB`).
 """
 
 from __future__ import annotations
 
-import os
 import random
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from conftest import START_MB, run_sgkit
+from sgkit.limits import EXIT_MARGIN
 
 ROOT = Path(__file__).resolve().parent.parent
 PDDLGYM = ROOT / "tests" / "data" / "external" / "pddlgym" / "pddl"
@@ -29,7 +28,8 @@ SOURCES = [(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl",
            (PDDLGYM / "ferry.pddl", PDDLGYM / "ferry" / "problem1.pddl"),
            (PDDLGYM / "hanoi.pddl", PDDLGYM / "hanoi" / "problem1.pddl")]
 MUTANTS_PER_FILE = 40          # x 4 pairs x 2 files (domain, problem) = 320 mutants
-CAP = 120.0                    # seconds per mutant, a generous wall-clock cap
+TIMEOUT = 10                   # seconds: --timeout of every run
+MEMORY = 512                   # MB: --memory of every run (an unharmed run needs ~100)
 INSERTS = [b"(", b")", b"?", b"-", b"\x00", b"\xff\xfe", b"\xef\xbb\xbf", b"?x", b" - ",
            b"(and", b"(not", b"(forall (?v) ", b"\n;", b":action", b"99999999999"]
 
@@ -75,13 +75,13 @@ def test_a_mutant_is_answered_with_0_1_or_2_and_no_traceback(tmp_path, domain, p
     mutant = tmp_path / original.name
     mutant.write_bytes(mutate(original.read_bytes(), rng))
     files = (mutant, problem) if role == "domain" else (domain, mutant)
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1"}
-    for command in (["check", *map(str, files)],
-                    ["plan", *map(str, files), "--timeout", "10"]):
-        done = subprocess.run([sys.executable, "-m", "sgkit.cli", *command], env=env,
-                              capture_output=True, text=True, timeout=CAP)
-        assert done.returncode in (0, 1, 2), (command, done.stderr)
+    limits = ["--timeout", str(TIMEOUT), "--memory", str(MEMORY)]
+    for command in (["check", *map(str, files), *limits], ["plan", *map(str, files), *limits]):
+        done = run_sgkit(command, cap=10 * TIMEOUT)
+        assert done.code in (0, 1, 2), (command, done.stderr)
         assert "Traceback" not in done.stderr, done.stderr
-        if done.returncode == 2:
+        assert done.wall <= TIMEOUT + EXIT_MARGIN, (command, done.wall)
+        assert done.peak_mb <= MEMORY + START_MB, (command, done.peak_mb)
+        if done.code == 2:
             assert len(done.stderr.strip().splitlines()) == 1, done.stderr
             break                  # plan reads the files as check does: the same refusal

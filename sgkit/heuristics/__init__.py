@@ -9,26 +9,28 @@ from __future__ import annotations
 
 from ..grounding.task import Task
 from .base import Blind, GoalCount, Heuristic
+from .cea import ContextEnhancedAdditive
+from .landmarks import LandmarkCount
+from .relaxation import HAdd, HFF, HMax
 
-_BY_NAME = {
-    "blind": ("base", "Blind"),
-    "goalcount": ("base", "GoalCount"),
-    "max": ("relaxation", "HMax"),
-    "add": ("relaxation", "HAdd"),
-    "ff": ("relaxation", "HFF"),
-    "cea": ("cea", "ContextEnhancedAdditive"),
-    "lmcount": ("landmarks", "LandmarkCount"),
+#: The heuristics by the names ``sgkit plan --heuristic`` knows them by.
+BY_NAME: dict[str, type[Heuristic]] = {
+    "blind": Blind,
+    "goalcount": GoalCount,
+    "max": HMax,
+    "add": HAdd,
+    "ff": HFF,
+    "cea": ContextEnhancedAdditive,
+    "lmcount": LandmarkCount,
 }
-HEURISTICS = tuple(_BY_NAME)
+HEURISTICS = tuple(BY_NAME)
 
 
 def make_heuristic(name: str, task: Task) -> Heuristic:
     """The heuristic called ``name`` (one of :data:`HEURISTICS`) for ``task``."""
-    if name not in _BY_NAME:
+    if name not in BY_NAME:
         raise ValueError(f"unknown heuristic '{name}': choose one of {', '.join(HEURISTICS)}")
-    module_name, class_name = _BY_NAME[name]
-    module = __import__(f"{__name__}.{module_name}", fromlist=[class_name])
-    return getattr(module, class_name)(task)
+    return BY_NAME[name](task)
 
 
 __all__ = ["Blind", "GoalCount", "HEURISTICS", "Heuristic", "make_heuristic"]

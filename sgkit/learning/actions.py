@@ -58,6 +58,7 @@ from ..validate import validate_plan
 from .graphs import ObjectGraph, Vocabulary, disjoint_union, goal_variables, object_graph
 from .inference import damaged_checkpoint
 from .models import PLOIGNN, mlp
+from .names import ACTION_GUIDANCE
 from .planners import GuidedResult, threshold_sets
 from .training import (TrainConfig, fit, hold_out, one_torch_thread, read_checkpoint,
                        reproducible, weighted_bce, write_checkpoint)
@@ -507,7 +508,7 @@ def action_plan(domain: Domain, problem: Problem, guidance: str, model_path: str
     ``ag`` runs :func:`action_grounding` (``gamma`` its decay), ``policy``
     :func:`follow_policy`; the checkpoint must be of that kind, else a one-line ValueError.
     """
-    kinds = {"ag": GROUNDING, "policy": POLICY}
+    kinds = dict(zip(ACTION_GUIDANCE, (GROUNDING, POLICY)))
     if guidance not in kinds:
         raise ValueError(f"unknown action guidance '{guidance}': choose one of "
                          f"{', '.join(kinds)}")

@@ -32,6 +32,7 @@ from ..pddl import Domain, Problem
 from ..pddl.model import And, Exists, Forall, Formula, Imply, Not, Or, goal_objects
 from ..scenegraph.prune import relevant_objects
 from .inference import load_scorer
+from .names import GUIDANCE
 
 Scorer = Callable[[Domain, Problem], dict[str, float]]
 
@@ -122,9 +123,6 @@ def model_scorer(path: str, expected: str | None = None) -> Scorer:
         raise ValueError(f"{path}: a '{model.model}' checkpoint, not '{expected}' "
                          f"(use --guidance {model.model})")
     return model.scores
-
-
-GUIDANCE = ("random", "knn", "gnn", "gat")
 
 
 def make_scorer(guidance: str, model_path: str | None = None, seed: int = 0) -> Scorer:

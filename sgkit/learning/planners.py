@@ -55,10 +55,10 @@ from ..scenegraph import SceneGraph, prune
 from ..search.result import PlanResult
 from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
+from .names import DEFAULT_GAMMA, DEFAULT_K, DEFAULT_MODE, MODES
 
 Closure = Callable[[set[str]], set[str]]
 Solver = Callable[[Domain, Problem, float | None], PlanResult]   # (domain, problem, timeout)
-MODES = ("incremental", "one-shot", "top-k", "hierarchical", "agenda")
 
 
 @dataclass
@@ -408,7 +408,8 @@ def _progressed(domain: Domain, problem: Problem, found: GuidedResult) -> Proble
 # --- from the command line -------------------------------------------------------------------
 
 def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None = None,
-                mode: str = "incremental", gamma: float = 0.9, k: int = 50, seed: int = 0,
+                mode: str = DEFAULT_MODE, gamma: float = DEFAULT_GAMMA, k: int = DEFAULT_K,
+                seed: int = 0,
                 timeout: float | None = None, strategy: str = DEFAULT_SEARCH,
                 heuristic: str = DEFAULT_HEURISTIC, node_limit: int | None = None,
                 scene: SceneGraph | None = None) -> GuidedResult:
