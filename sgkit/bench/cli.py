@@ -83,15 +83,15 @@ def run_parser() -> argparse.ArgumentParser:
 
 def bench_run_command(argv: list[str]) -> int:
     """``sgkit bench run``: plan, say what will run, run what the store lacks, summarise."""
-    from .cluster import ClusterUnavailable, dask_results
-    from .runner import local_results, plan_runs, run_benchmark
-
     args = run_parser().parse_args(argv)
     with bounded(args.time_limit, None):
         return _bench_run(args, argv)
 
 
 def _bench_run(args: argparse.Namespace, argv: list[str]) -> int:
+    from .cluster import ClusterUnavailable, dask_results
+    from .runner import local_results, plan_runs, run_benchmark
+
     hold = ExitStack()
     try:
         chosen = planners(args.planners)
@@ -219,14 +219,14 @@ def report_parser() -> argparse.ArgumentParser:
 
 def bench_report_command(argv: list[str]) -> int:
     """``sgkit bench report``: write the Markdown page and its PNG figures."""
-    from .page import write_report
-
     args = report_parser().parse_args(argv)
     with bounded(args.time_limit, args.memory_limit):
         return _bench_report(args)
 
 
 def _bench_report(args: argparse.Namespace) -> int:
+    from .page import write_report
+
     if not args.store.is_file():
         print(f"sgkit bench report: no store at {args.store}", file=sys.stderr)
         return EXIT_BAD_INPUT
