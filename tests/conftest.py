@@ -4,13 +4,12 @@ as modules, and ``sgkit`` run as a user runs it, measured."""
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import random
 import subprocess
 import sys
 import tempfile
-import threading
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -99,6 +98,21 @@ def kitchen() -> tuple[Domain, Callable[..., Problem]]:
 #: is at most its ``--memory`` plus this.
 START_MB = 64
 
+#: Runs a command and writes its exit code, wall time and peak memory (RUSAGE_CHILDREN) to
+#: a file. Forked from pytest, the command itself would count pytest's own hundreds of MB
+#: as its peak (the copy before exec); forked from this small launcher, it counts its own.
+LAUNCHER = """import json, resource, subprocess, sys, time
+report, cap, argv = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
+start = time.perf_counter()
+try:
+    code = subprocess.run(argv, timeout=cap).returncode
+except subprocess.TimeoutExpired:
+    code = -9
+wall = time.perf_counter() - start
+peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+open(report, "w").write(json.dumps([code, wall, peak]))
+"""
+
 
 @dataclass
 class Measured:
@@ -113,21 +127,13 @@ class Measured:
 
 def run_sgkit(args: list[str], cap: float = 600.0) -> Measured:
     """``python -m sgkit.cli ARGS`` in a fresh process, as a user runs it, measured: the
-    wall time from start to exit, and the peak memory of this process alone (``wait4``'s
-    ``ru_maxrss``, not the maximum over every child the tests ran). Killed after ``cap``
-    seconds, which shows as a negative exit code."""
+    wall time from its start to its exit and its peak memory (:data:`LAUNCHER`). Killed
+    after ``cap`` seconds, which shows as exit code -9."""
     env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1"}
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
-        start = time.perf_counter()
-        child = subprocess.Popen([sys.executable, "-m", "sgkit.cli", *args], stdout=out,
-                                 stderr=err, env=env)
-        killer = threading.Timer(cap, child.kill)
-        killer.start()
-        _, status, usage = os.wait4(child.pid, 0)
-        wall = time.perf_counter() - start
-        killer.cancel()
-        child.returncode = os.waitstatus_to_exitcode(status)
-        out.seek(0)
-        err.seek(0)
-        return Measured(child.returncode, out.read().decode(errors="replace"),
-                        err.read().decode(errors="replace"), wall, usage.ru_maxrss / 1024)
+    with tempfile.TemporaryDirectory() as folder:
+        report = Path(folder) / "measured.json"
+        done = subprocess.run([sys.executable, "-c", LAUNCHER, str(report), str(cap),
+                               sys.executable, "-m", "sgkit.cli", *args],
+                              capture_output=True, text=True, env=env, errors="replace")
+        code, wall, peak = json.loads(report.read_text())
+    return Measured(code, done.stdout, done.stderr, wall, peak)

@@ -9,7 +9,7 @@ from collections import Counter
 import networkx as nx
 import pytest
 
-from sgkit import PDDLError
+from sgkit.errors import UsageError
 from sgkit.domains.house import (HOUSES, ITEM_RANGE, ROLES, SPLITS, TASK_TYPES, TASKS,
                                  build_house, check_task, choose_rooms, domain_text,
                                  generate_tasks, house_domain, house_generate_command,
@@ -234,9 +234,9 @@ def test_the_written_files_are_reproducible_bit_for_bit(tmp_path):
 
 
 def test_house_generate_command_rejects_bad_input(tmp_path):
-    with pytest.raises(PDDLError, match="limit"):
+    with pytest.raises(UsageError, match="limit"):
         house_generate_command(tmp_path / "a", seed=0, limit=0)
     afile = tmp_path / "file"
     afile.write_text("x")
-    with pytest.raises(PDDLError, match="is a file"):
+    with pytest.raises(UsageError, match="is a file"):
         house_generate_command(afile, seed=0, limit=1)

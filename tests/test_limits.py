@@ -3,8 +3,10 @@ both covering reading, parsing and grounding, and reaching one is exit 1 with a 
 
 The cases are the issue's: a file of 5 MB that is hard to parse, a 400-block problem whose
 grounding outlasts the limit, PDDLGym's ``fridge``. Each runs as a user runs it, in its own
-process (:func:`conftest.run_sgkit`), with a small limit, and the process as a whole must
-end within the limit plus :data:`sgkit.limits.EXIT_MARGIN` and stay under its bound.
+process (:func:`conftest.run_sgkit`), and the process as a whole must end within the
+limit plus :data:`sgkit.limits.EXIT_MARGIN` and stay under its bound. The limits are 5 s
+(the issue's 10 s for ``fridge``), not less: the limit counts from the start of the
+process, and on a busy machine the interpreter's start and imports alone can take 3 s.
 """
 
 from __future__ import annotations
@@ -28,11 +30,15 @@ ROOT = Path(__file__).resolve().parent.parent
 DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
 
 
+LIMIT = 5
+
+
 @pytest.fixture(scope="module")
-def five_mb(tmp_path_factory) -> str:
-    """A Blocks problem of 5 MB: 2.5 million object names (seconds to parse, ~250 MB)."""
+def big_problem(tmp_path_factory) -> str:
+    """A Blocks problem of 15 MB: 7.5 million object names (more than 5 s to parse; the
+    issue's 5 MB took 3 s per MB on a quiet machine)."""
     path = tmp_path_factory.mktemp("big") / "objects.pddl"
-    path.write_text("(define (problem p) (:domain blocks) (:objects " + "a " * 2_500_000 +
+    path.write_text("(define (problem p) (:domain blocks) (:objects " + "a " * 7_500_000 +
                     "- block) (:init) (:goal (on a a)))")
     return str(path)
 
@@ -45,11 +51,13 @@ def blocks_400(tmp_path_factory) -> str:
     return str(path)
 
 
-def assert_stopped(done, limit: float, reason: str) -> None:
+def assert_stopped(done, limit: float, reason: str, margin: float = EXIT_MARGIN) -> None:
+    """Exit 1, the reason, one line of sgkit's own (progress lines aside), in time."""
     assert done.code == 1, done.stderr
     assert reason in done.stdout + done.stderr, done.stderr
-    assert "Traceback" not in done.stderr and len(done.stderr.strip().splitlines()) <= 1
-    assert done.wall <= limit + EXIT_MARGIN, f"{done.wall:.2f} s for a limit of {limit} s"
+    said = [line for line in done.stderr.splitlines() if line.startswith("sgkit")]
+    assert "Traceback" not in done.stderr and len(said) <= 1, done.stderr
+    assert done.wall <= limit + margin, f"{done.wall:.2f} s for a limit of {limit} s"
 
 
 # --- the issue's cases, whole processes -------------------------------------------------------
@@ -63,46 +71,54 @@ def test_a_file_of_5_mb_of_parentheses_is_refused_at_once(tmp_path):
 
 
 @pytest.mark.parametrize("command", ["plan", "check"])
-def test_parsing_a_5_mb_problem_stops_at_the_timeout(five_mb, command):
-    assert_stopped(run_sgkit([command, DOMAIN, five_mb, "--timeout", "1"]), 1,
+def test_parsing_a_big_problem_stops_at_the_timeout(big_problem, command):
+    assert_stopped(run_sgkit([command, DOMAIN, big_problem, "--timeout", str(LIMIT)]), LIMIT,
                    "timeout while parsing")
 
 
-def test_parsing_a_5_mb_problem_stops_at_the_memory_bound(five_mb):
-    done = run_sgkit(["plan", DOMAIN, five_mb, "--memory", "128"])
+def test_parsing_a_big_problem_stops_at_the_memory_bound(big_problem):
+    done = run_sgkit(["plan", DOMAIN, big_problem, "--memory", "128"])
     assert_stopped(done, 600, "no plan found (memory while parsing)")
     assert done.peak_mb <= 128 + START_MB
 
 
 def test_grounding_400_blocks_stops_at_the_timeout(blocks_400):
-    done = run_sgkit(["plan", DOMAIN, blocks_400, "--timeout", "2", "--json"])
-    assert_stopped(done, 2, '"reason": "timeout while grounding"')
+    done = run_sgkit(["plan", DOMAIN, blocks_400, "--timeout", str(LIMIT), "--json"])
+    assert_stopped(done, LIMIT, '"reason": "timeout while grounding"')
 
 
-def test_fridge_stops_at_the_timeout(pddlgym_dir):
-    """PDDLGym's fridge problem1 takes seconds to solve: stopped at 1 s, while grounding or
-    searching, not later."""
+def test_fridge_ends_within_the_timeout(pddlgym_dir):
+    """PDDLGym's fridge problem1 (the issue: nothing printed at 20 s, 2.5 GB) is solved in
+    a few seconds today; with the issue's 10 s it ends in time either way."""
     done = run_sgkit(["plan", str(pddlgym_dir / "fridge.pddl"),
-                      str(pddlgym_dir / "fridge" / "problem1.pddl"), "--timeout", "1"])
-    assert_stopped(done, 1, "no plan found (timeout while")
+                      str(pddlgym_dir / "fridge" / "problem1.pddl"), "--timeout", "10",
+                      "--memory", "1024"])
+    assert done.code in (0, 1) and "Traceback" not in done.stderr, done.stderr
+    assert done.wall <= 10 + EXIT_MARGIN and done.peak_mb <= 1024 + START_MB
 
 
 @pytest.mark.parametrize("argv", [["validate", DOMAIN, "{big}", DOMAIN],
                                   ["prune", DOMAIN, "{big}", "--out", "{tmp}/pruned.pddl"],
                                   ["sgplan", "generate", "--out", "{tmp}/sgplan"],
-                                  ["house", "generate", "--out", "{tmp}/houses"],
-                                  ["train", "--domain", DOMAIN, "--problems", "{big}",
-                                   "--out", "{tmp}/model.pt"]],
-                         ids=["validate", "prune", "sgplan generate", "house generate",
-                              "train"])
-def test_every_command_stops_at_its_timeout(five_mb, tmp_path, argv):
-    """``train`` gets 4 s: it imports torch first, whose C code (a second or two on a busy
-    machine) runs to its end before Python can stop at any limit."""
-    argv = [a.format(big=five_mb, tmp=tmp_path) for a in argv]
-    limit = 4 if argv[0] == "train" else 1
-    done = run_sgkit([*argv, "--timeout", str(limit)])
-    assert_stopped(done, limit, "sgkit: stopped: timeout while")
-    assert f"(the limit is {limit} s)" in done.stderr
+                                  ["house", "generate", "--out", "{tmp}/houses"]],
+                         ids=["validate", "prune", "sgplan generate", "house generate"])
+def test_every_command_stops_at_its_timeout(big_problem, tmp_path, argv):
+    argv = [a.format(big=big_problem, tmp=tmp_path) for a in argv]
+    done = run_sgkit([*argv, "--timeout", str(LIMIT)])
+    assert_stopped(done, LIMIT, "sgkit: stopped: timeout while")
+    assert f"(the limit is {LIMIT} s)" in done.stderr
+
+
+#: How late ``train`` may stop: it imports torch first, and loading torch's C library is
+#: one C call that runs to its end before Python can stop at any limit (0.5 s on a quiet
+#: machine; 15-40 s measured here with a load average of 11 on 2 cores).
+TORCH_IMPORT = 60
+
+
+def test_train_stops_at_its_timeout(big_problem, tmp_path):
+    done = run_sgkit(["train", "--domain", DOMAIN, "--problems", big_problem, "--out",
+                      str(tmp_path / "model.pt"), "--timeout", str(LIMIT)])
+    assert_stopped(done, LIMIT, "sgkit: stopped: timeout while", TORCH_IMPORT)
 
 
 # --- every command has both options ------------------------------------------------------------
