@@ -3,11 +3,11 @@ later packages (``sgplan generate``, ``house generate``, ``prune``, ``train``, `
 
 Exit codes are a contract other tools rely on: 0 when the command succeeded (a plan was
 found, a plan is valid and harms nothing, a file parses), 1 when the answer is "no" (no
-plan within the limits, an invalid or harmful plan), 2 on bad input, with one line on stderr naming file:line:col.
-No Python traceback reaches the user.
+plan within the limits, an invalid or harmful plan), 2 on bad input, with one line on
+stderr naming file:line:col. No Python traceback reaches the user.
 
 Every command runs inside :func:`sgkit.limits.bounded`: a wall-clock limit (``--timeout``,
-counted from the start of :func:`main`, reading and parsing included) and a memory bound
+counted from the start of the process, reading and parsing included) and a memory bound
 (``--memory``), stated by :func:`sgkit.options.add_limits` the same way for every command.
 Reaching either is exit 1 with one line that says which and in what phase.
 """
@@ -35,8 +35,8 @@ from .learning.names import (ACTION_GUIDANCE, DEFAULT_GAMMA, DEFAULT_K, DEFAULT_
 from .limits import LimitReached, bounded, process_age
 from .options import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_NO, EXIT_OK, Parser,
                       add_limits, os_error_line, output_file, output_folder, positive_int)
-from .planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH
-from .search import SEARCHES
+from .planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_files
+from .search import SEARCHES, PlanResult
 
 EXIT_BROKEN_PIPE = 128 + 13          # what a Unix tool killed by SIGPIPE reports
 #: The options of guided planning and their values when ``--guidance`` is given: without
@@ -58,16 +58,14 @@ def _print_json(data: dict) -> None:
 
 def plan_command(args: argparse.Namespace) -> int:
     """Plan within the limits. The library's own deadlines count from when it starts, a
-    little after :func:`main` does, so in practice the command's limit (counted from the
-    start of :func:`main`) is the one reached; its reason is reported like a result's."""
+    little after the process does, so in practice the command's limit (counted from the
+    start of the process) is the one reached; its reason is reported like a result's."""
     start = time.perf_counter()
     args.report_limit = lambda reason: _report_plan(
-        args, _unsolved(reason), {}, time.perf_counter() - start)
+        args, PlanResult(False, reason=reason), {}, time.perf_counter() - start)
     extra: dict = {}
     _guided_options(args)
     if args.guidance is None:
-        from .planner import solve_files
-
         result = solve_files(args.domain, args.problem, strategy=args.search,
                              heuristic=args.heuristic, timeout=args.time_limit,
                              node_limit=args.node_limit)
@@ -93,14 +91,7 @@ def plan_command(args: argparse.Namespace) -> int:
     return _report_plan(args, result, extra, time.perf_counter() - start)
 
 
-def _unsolved(reason: str):
-    """The result of a plan stopped at a limit: unsolved, with the reason."""
-    from .search.result import PlanResult
-
-    return PlanResult(False, reason=reason)
-
-
-def _report_plan(args: argparse.Namespace, result, extra: dict, total: float) -> int:
+def _report_plan(args: argparse.Namespace, result: PlanResult, extra: dict, total: float) -> int:
     """Print a plan result (a plan, or why there is none) and return its exit code."""
     if args.json:
         _print_json({"solved": result.solved, "plan": result.actions, "length": result.length,
