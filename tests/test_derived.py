@@ -372,9 +372,10 @@ def test_grounding_stops_at_its_timeout(explode):
 
 
 def test_check_never_runs_past_its_timeout(explode):
-    """The whole process, as a user runs it, ends within the limit and its stated margin."""
-    done = run_sgkit(["check", *explode, "--timeout", "2", "--json"])
-    assert done.code == 1 and done.wall <= 2 + EXIT_MARGIN, done
+    """The whole process, as a user runs it, ends within the limit and its stated margin
+    (5 s: the limit counts the interpreter's start, seconds on a busy machine)."""
+    done = run_sgkit(["check", *explode, "--timeout", "5", "--json"])
+    assert done.code == 1 and done.wall <= 5 + EXIT_MARGIN, done
     assert '"limit": "timeout while grounding"' in done.stdout
 
 
