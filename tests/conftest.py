@@ -1,12 +1,17 @@
-"""Shared test fixtures: where the imported public PDDL files live, and the benchmark scripts
-as modules."""
+"""Shared test fixtures: where the imported public PDDL files live, the benchmark scripts
+as modules, and ``sgkit`` run as a user runs it, measured."""
 
 from __future__ import annotations
 
 import importlib.util
+import json
+import os
 import random
+import subprocess
 import sys
+import tempfile
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 
@@ -14,7 +19,8 @@ import pytest
 
 from sgkit.pddl import Domain, Problem, parse_domain, parse_problem
 
-BENCHMARKS = Path(__file__).resolve().parent.parent / "benchmarks"
+ROOT = Path(__file__).resolve().parent.parent
+BENCHMARKS = ROOT / "benchmarks"
 EXTERNAL = Path(__file__).parent / "data" / "external"
 PDDLGYM = EXTERNAL / "pddlgym" / "pddl"
 ALFRED = EXTERNAL / "alfworld" / "alfred.pddl"
@@ -85,3 +91,49 @@ def kitchen() -> tuple[Domain, Callable[..., Problem]]:
           (:init {init})
           (:goal (exists (?o - {wanted} ?r - counter) (and (cool ?o) (in ?o ?r)))))""", domain)
     return domain, task
+
+
+#: The address space of ``python -m sgkit.cli`` when :func:`sgkit.cli.main` starts and
+#: ``--memory`` starts counting (16 MB measured), with room to spare: a run's peak memory
+#: is at most its ``--memory`` plus this.
+START_MB = 64
+
+#: Runs a command and writes its exit code, wall time and peak memory (RUSAGE_CHILDREN) to
+#: a file. Forked from pytest, the command itself would count pytest's own hundreds of MB
+#: as its peak (the copy before exec); forked from this small launcher, it counts its own.
+LAUNCHER = """import json, resource, subprocess, sys, time
+report, cap, argv = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
+start = time.perf_counter()
+try:
+    code = subprocess.run(argv, timeout=cap).returncode
+except subprocess.TimeoutExpired:
+    code = -9
+wall = time.perf_counter() - start
+peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+open(report, "w").write(json.dumps([code, wall, peak]))
+"""
+
+
+@dataclass
+class Measured:
+    """One ``sgkit`` process: exit code, output, wall time (s) and peak resident memory (MB)."""
+
+    code: int
+    stdout: str
+    stderr: str
+    wall: float
+    peak_mb: float
+
+
+def run_sgkit(args: list[str], cap: float = 600.0) -> Measured:
+    """``python -m sgkit.cli ARGS`` in a fresh process, as a user runs it, measured: the
+    wall time from its start to its exit and its peak memory (:data:`LAUNCHER`). Killed
+    after ``cap`` seconds, which shows as exit code -9."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1"}
+    with tempfile.TemporaryDirectory() as folder:
+        report = Path(folder) / "measured.json"
+        done = subprocess.run([sys.executable, "-c", LAUNCHER, str(report), str(cap),
+                               sys.executable, "-m", "sgkit.cli", *args],
+                              capture_output=True, text=True, env=env, errors="replace")
+        code, wall, peak = json.loads(report.read_text())
+    return Measured(code, done.stdout, done.stderr, wall, peak)

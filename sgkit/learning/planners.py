@@ -60,9 +60,9 @@ from ..scenegraph import SceneGraph, prune
 from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
+from .names import DEFAULT_GAMMA, DEFAULT_K, DEFAULT_MODE, MODES
 
 Closure = Callable[[set[str]], set[str]]
-MODES = ("incremental", "one-shot", "top-k", "hierarchical", "agenda")
 COUNTERS = ("expanded", "generated", "evaluated", "search_time", "ground_time")
 
 
@@ -103,9 +103,9 @@ class GuideOptions:
     hierarchical planner its rooms.
     """
 
-    gamma: float = 0.9
+    gamma: float = DEFAULT_GAMMA
     threshold: float = 0.5
-    k: int = 50
+    k: int = DEFAULT_K
     timeout: float | None = None
     strategy: str = DEFAULT_SEARCH
     heuristic: str = DEFAULT_HEURISTIC
@@ -493,7 +493,7 @@ PLANNERS = {"incremental": incremental, "one-shot": one_shot, "top-k": top_k,
 
 
 def guided_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None = None,
-                mode: str = "incremental", seed: int = 0, *,
+                mode: str = DEFAULT_MODE, seed: int = 0, *,
                 options: GuideOptions | None = None, **changes) -> GuidedResult:
     """Score with ``guidance`` (:func:`~.guidance.make_scorer`) and plan in ``mode``.
 
