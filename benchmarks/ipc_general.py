@@ -152,7 +152,7 @@ def main() -> int:
         parser.error(str(error))
     if not PDDLGYM.is_dir():
         parser.error(f"{PDDLGYM} is missing: run `python scripts/fetch_test_data.py`")
-    started, load_before = datetime.now(timezone.utc), load_average()
+    started, load_before, measured = datetime.now(timezone.utc), load_average(), commit()
     rows = []
     for domain_name, domain, problem in cases():
         for planner in chosen:
@@ -169,7 +169,7 @@ def main() -> int:
     invalid = [r for r in rows if r["valid"] == "INVALID"]
     command = f"python benchmarks/ipc_general.py --timeout {args.timeout:g} --planners {args.planners}"
     lines = ["# IPC domains in general: sgkit and Fast Downward lama-first", "",
-             f"`{command}` on sgkit {commit()}, {started:%Y-%m-%d %H:%M} UTC, {machine()}, load average "
+             f"`{command}` on sgkit {measured}, {started:%Y-%m-%d %H:%M} UTC, {machine()}, load average "
              f"{load_before} before and {load_average()} after. Whole processes, "
              f"{args.timeout:g} s and {MEMORY_MB} MB each, one at a time; every plan replayed "
              "by sgkit's validator (a plan it refuses counts as unsolved).", "",
