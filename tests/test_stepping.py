@@ -3,19 +3,25 @@
 A stepped search must be a transparent copy of the fast one: the same expansions, the same
 plan, only slower. Beyond that, what it shows must be right: the frontier in expansion
 order without stale entries, a tree whose edges are each node's best known path, and the
-goal test where each strategy makes it.
+goal test where each strategy makes it. Enforced hill-climbing is stepped by running its own
+generator, so the stepped run must end exactly as the plain one on every problem: plan,
+expansions, reason.
 """
 
 from __future__ import annotations
+
+from math import inf
 
 import pytest
 
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.grounding import ground
 from sgkit.grounding.task import Operator, Task
+from sgkit.grounding.task import State
 from sgkit.heuristics import make_heuristic
+from sgkit.heuristics.base import GoalCount
 from sgkit.search import search
-from sgkit.search.stepping import STEPPABLE, SteppingSearch
+from sgkit.search.stepping import STEPPABLE, SteppingEHC, SteppingSearch, make_stepper
 
 # strategy and heuristic pairs, with the heuristic the fast search is given
 CONFIGS = [("bfs", None), ("ucs", None), ("astar", None), ("astar", "max"),
@@ -122,7 +128,7 @@ def test_an_initial_goal_needs_no_expansion():
     task = route_task()
     task.goal = frozenset({0})
     for strategy in STEPPABLE:
-        stepper = SteppingSearch(task, strategy)
+        stepper = make_stepper(task, strategy)
         stepper.run()
         assert (stepper.status, stepper.expanded, stepper.plan) == ("solved", 0, [])
 
@@ -136,7 +142,115 @@ def test_iterating_yields_the_expanded_nodes():
 
 def test_unknown_strategy_and_misplaced_heuristic_are_refused():
     task = route_task()
-    with pytest.raises(ValueError, match="cannot step search strategy 'ehc'"):
-        SteppingSearch(task, "ehc")
+    with pytest.raises(ValueError, match="cannot step search strategy 'hc'"):
+        make_stepper(task, "hc")
     with pytest.raises(ValueError, match="'bfs' takes no heuristic"):
-        SteppingSearch(task, "bfs", make_heuristic("ff", task))
+        make_stepper(task, "bfs", make_heuristic("ff", task))
+
+
+# --- enforced hill-climbing ---------------------------------------------------------------
+
+def dead_end_task() -> Task:
+    """Goal x and y. Grabbing x at once counts one goal (GoalCount drops from 2 to 1), so EHC
+    jumps there, but it uses up ``free``, which both routes need: a dead end. The plan
+    is prepare, then both."""
+    free, p, x, y = range(4)
+    ops = [Operator("(grab-x)", frozenset({free}), frozenset({x}), frozenset({free})),
+           Operator("(prepare)", frozenset({free}), frozenset({p}), frozenset({free})),
+           Operator("(both)", frozenset({p}), frozenset({x, y}), frozenset({p}))]
+    return Task("dead-end", ["(free)", "(p)", "(x)", "(y)"], frozenset({free}),
+                frozenset({x, y}), ops)
+
+
+class MisleadingHelp(GoalCount):
+    """GoalCount whose only helpful action is ``(detour)``, which leads nowhere better:
+    EHC's helpful-actions-only search exhausts and it must search again with all."""
+
+    name = "misleading"
+
+    def evaluate(self, state: State):
+        value = self(state)
+        return value, [op for op in self.task.applicable(state) if op.name == "(detour)"]
+
+
+def detour_task() -> Task:
+    s, d, t = range(3)
+    ops = [Operator("(detour)", frozenset({s}), frozenset({d}), frozenset({s})),
+           Operator("(go)", frozenset({s}), frozenset({t}), frozenset({s}))]
+    return Task("detour", ["(s)", "(d)", "(t)"], frozenset({s}), frozenset({t}), ops)
+
+
+def assert_ehc_as_plain(task: Task, heuristic=None) -> SteppingEHC:
+    fast = search(task, "ehc", heuristic)
+    stepped = make_stepper(task, "ehc", heuristic)
+    stepped.run()
+    assert stepped.status == fast.reason
+    assert stepped.expanded == fast.expanded == stepped.result.expanded
+    assert stepped.generated == fast.generated
+    assert [op.name for op in stepped.plan] == fast.actions
+    return stepped
+
+
+@pytest.mark.parametrize("heuristic", [None, "ff", "add"])
+@pytest.mark.parametrize("n,seed", [(3, 0), (4, 1), (5, 2), (6, 3)])
+def test_stepped_ehc_gives_the_plan_and_expansions_of_the_plain_ehc(heuristic, n, seed):
+    task = blocks_task(n, seed)
+    stepped = assert_ehc_as_plain(task, make_heuristic(heuristic, task) if heuristic else None)
+    assert stepped.status == "solved" and stepped.goal is stepped.current
+    assert stepped.jumps and stepped.jumps[-1][1] is stepped.goal
+
+
+def test_stepped_ehc_fails_in_a_dead_end_as_the_plain_one():
+    stepped = assert_ehc_as_plain(dead_end_task())
+    assert stepped.status == "failed" and stepped.plan == []
+    assert [(a.label, b.op.name) for a, b in stepped.jumps] == [("n0", "(grab-x)")]
+    assert stepped.current.h == 1 and stepped.step() is None
+
+
+def test_stepped_ehc_searches_again_with_all_operators_when_helpful_ones_fail():
+    task = detour_task()
+    stepped = SteppingEHC(task, MisleadingHelp(task))
+    stepped.step()                                  # s, through its helpful action only
+    assert stepped.plateau == (0, True) and [n.op.name for n in stepped.frontier()] == ["(detour)"]
+    stepped.step()                                  # d: nothing better, exhausted
+    assert stepped.frontier() == [] and not stepped.jumps
+    assert stepped.step().id == 0                   # s again, now with every operator
+    assert stepped.plateau == (1, False) and stepped.done
+    assert [op.name for op in stepped.plan] == ["(go)"]
+    assert stepped.expanded == search(task, "ehc", MisleadingHelp(task)).expanded == 3
+
+
+def test_each_ehc_step_shows_the_plateau_search_from_the_current_state():
+    task = blocks_task(5, 2)
+    stepped = make_stepper(task, "ehc", make_heuristic("goalcount", task))
+    assert stepped.current.id == 0 and stepped.current.h == GoalCount(task)(task.init)
+    while not stepped.done:
+        before = stepped.current
+        node = stepped.step()
+        if node is None:
+            break
+        if stepped.current is before:              # still on the plateau: no better state
+            assert all(n.h >= before.h for n in stepped.frontier())
+            keys = [stepped.priority(n) for n in stepped.frontier()]
+            assert keys == sorted(keys) and keys[0][0] >= 1
+        else:                                      # jumped: strictly better, along the tree
+            assert stepped.current.h < before.h
+            assert stepped.path(stepped.current)[:len(stepped.path(before))] == \
+                stepped.path(before)
+    assert stepped.status == "solved"
+    assert [b.h for _, b in stepped.jumps] == sorted((b.h for _, b in stepped.jumps),
+                                                     reverse=True)
+
+
+def test_ehc_on_an_initial_goal_or_a_relaxed_dead_end_needs_no_step():
+    """No operator adds (z): h_max is infinite at once, and EHC stops before expanding."""
+    task = route_task()
+    task.goal = frozenset({0})
+    stepped = make_stepper(task, "ehc")
+    assert (stepped.status, stepped.expanded, stepped.plan) == ("solved", 0, [])
+    stay = Operator("(stay)", frozenset({0}), frozenset({0}), frozenset())
+    unreachable = Task("attic", ["(s)", "(z)"], frozenset({0}), frozenset({1}), [stay])
+    h = make_heuristic("max", unreachable)
+    stepped = make_stepper(unreachable, "ehc", h)
+    assert (stepped.status, stepped.expanded, stepped.current.h) == ("unsolvable", 0, inf)
+    assert search(unreachable, "ehc", h).reason == "unsolvable"

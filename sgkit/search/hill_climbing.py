@@ -27,7 +27,9 @@ user (``gbfs``). Both searches ignore action costs: they count steps, as FF does
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass, field
 from math import inf
+from typing import Generator
 
 from ..grounding.task import Operator, State, Task
 from ..heuristics.base import GoalCount, Heuristic
@@ -77,6 +79,30 @@ def hill_climbing(task: Task, heuristic: Heuristic | None = None, budget: Budget
     return stats.result("solved", plan)
 
 
+@dataclass(slots=True)
+class EHCStep:
+    """What enforced hill-climbing did in one step, as :func:`enforced_hill_climbing_steps`
+    yields it, so that a viewer (:class:`~sgkit.search.stepping.SteppingEHC`) can show EHC's
+    own run rather than a copy of it.
+
+    The first step of a run only evaluates the initial state (``expanded`` is None); every
+    later one is one expansion of a breadth-first plateau search (number ``plateau``, from
+    0) from ``current``, whose h is ``value``. ``children`` are the states that expansion
+    reached for the first time in this plateau search, with their h; ``frontier`` is that
+    search's queue afterwards. ``better`` is the state EHC jumps to when the expansion found
+    one strictly better than ``current`` (or a goal): the last child.
+    """
+
+    current: State
+    value: float
+    expanded: State | None = None
+    plateau: int = -1
+    helpful_only: bool = False
+    children: list[tuple[Operator, State, float]] = field(default_factory=list)
+    frontier: deque = field(default_factory=deque)
+    better: State | None = None
+
+
 def enforced_hill_climbing(task: Task, heuristic: Heuristic | None = None,
                            budget: Budget | None = None) -> PlanResult:
     """FF's enforced hill-climbing: breadth-first search for a strictly better state.
@@ -84,24 +110,46 @@ def enforced_hill_climbing(task: Task, heuristic: Heuristic | None = None,
     Incomplete: returns ``"failed"`` when no better state is reachable from the current one
     (a dead end, or a heuristic that is not goal-aware). Without a heuristic,
     :class:`~sgkit.heuristics.base.GoalCount` is used (it names no helpful actions, so
-    every step searches with all operators).
+    every step searches with all operators). This runs
+    :func:`enforced_hill_climbing_steps` to its end: the stepped and the plain run are
+    one piece of code.
+    """
+    steps = enforced_hill_climbing_steps(task, heuristic, budget)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as end:
+            return end.value
+
+
+def enforced_hill_climbing_steps(task: Task, heuristic: Heuristic | None = None,
+                                 budget: Budget | None = None,
+                                 stats: SearchStats | None = None
+                                 ) -> Generator[EHCStep, None, PlanResult]:
+    """Enforced hill-climbing as a generator: one :class:`EHCStep` per expansion (and one
+    first, for the initial state's evaluation); its return value is the
+    :class:`PlanResult`. ``stats``, if given, is the counter the run updates as it goes.
     """
     h = heuristic or GoalCount(task)
     budget = budget or Budget()
-    stats = SearchStats()
+    stats = stats if stats is not None else SearchStats()
     state, plan = task.init, []
     if task.is_goal(state):
         return stats.result("solved", plan)
     value, helpful = h.evaluate(state)
     stats.evaluated += 1
+    yield EHCStep(state, value)
     if value == inf:
         return stats.result("unsolvable")
+    plateau = 0
     while not task.is_goal(state):
         step = "exhausted"
-        if helpful:
-            step = _search_better_state(task, h, state, value, helpful, True, budget, stats)
-        if step == "exhausted":
-            step = _search_better_state(task, h, state, value, helpful, False, budget, stats)
+        for helpful_only in ((True, False) if helpful else (False,)):
+            step = yield from _search_better_state(task, h, state, value, helpful,
+                                                   helpful_only, budget, stats, plateau)
+            plateau += 1
+            if step != "exhausted":
+                break
         if step == "exhausted":
             return stats.result("failed")
         if isinstance(step, str):
@@ -113,9 +161,12 @@ def enforced_hill_climbing(task: Task, heuristic: Heuristic | None = None,
 
 def _search_better_state(task: Task, h: Heuristic, state: State, value: float,
                          helpful: list[Operator], helpful_only: bool, budget: Budget,
-                         stats: SearchStats
-                         ) -> tuple[list[Operator], State, float, list[Operator]] | str:
-    """Breadth-first search from ``state`` for a goal or a state with h below ``value``.
+                         stats: SearchStats, plateau: int
+                         ) -> Generator[EHCStep, None,
+                                        tuple[list[Operator], State, float, list[Operator]]
+                                        | str]:
+    """Breadth-first search from ``state`` for a goal or a state with h below ``value``,
+    yielding an :class:`EHCStep` after each expansion.
 
     Returns ``(path, better state, its h, its helpful actions)``, or a reason to stop:
     ``"exhausted"`` when every state reachable this way is no better, or the budget's.
@@ -128,6 +179,7 @@ def _search_better_state(task: Task, h: Heuristic, state: State, value: float,
             return reason
         node, node_helpful = frontier.popleft()
         stats.expanded += 1
+        step = EHCStep(state, value, node, plateau, helpful_only, [], frontier)
         allowed = set(node_helpful)
         for op in task.applicable(node):
             if helpful_only and op not in allowed:
@@ -137,13 +189,19 @@ def _search_better_state(task: Task, h: Heuristic, state: State, value: float,
             if child in parents:
                 continue
             parents[child] = (node, op)
-            if task.is_goal(child):
-                return extract_plan(parents, child), child, 0.0, []
-            child_value, child_helpful = h.evaluate(child)
-            stats.evaluated += 1
-            if child_value < value:
+            goal = task.is_goal(child)
+            if goal:
+                child_value, child_helpful = 0.0, []
+            else:
+                child_value, child_helpful = h.evaluate(child)
+                stats.evaluated += 1
+            step.children.append((op, child, child_value))
+            if goal or child_value < value:
+                step.better = child
+                yield step
                 return extract_plan(parents, child), child, child_value, child_helpful
             if child_value < inf:
                 frontier.append((child, child_helpful))
         stats.frontier(len(frontier))
+        yield step
     return "exhausted"

@@ -23,6 +23,14 @@ returns the same plan: a slow, transparent copy, not a different algorithm. UCS 
 move a node under a new parent when they find a cheaper path to it (the old queue entry
 is left behind and skipped as stale), so the tree always shows each state's best known
 path; BFS and GBFS never look at a state twice.
+
+Enforced hill-climbing (``ehc``) is not a best-first search, so :class:`SteppingEHC` does
+not copy it: it runs EHC's own generator,
+:func:`~sgkit.search.hill_climbing.enforced_hill_climbing_steps`, one expansion per step,
+and only records what each step reports in the same tree of :class:`Node` objects. The
+tree then shows EHC's committed path (the current state's ancestors), the plateau search
+in progress below the current state, and the branches of earlier plateau searches that
+EHC abandoned when it jumped. :func:`make_stepper` builds the right one for a strategy.
 """
 
 from __future__ import annotations
@@ -35,9 +43,13 @@ from typing import Iterator
 
 from ..grounding.task import Operator, State, Task
 from ..heuristics.base import Blind, GoalCount, Heuristic
+from .common import SearchStats
+from .hill_climbing import EHCStep, enforced_hill_climbing_steps
+from .result import PlanResult
 
-STEPPABLE = ("bfs", "ucs", "astar", "gbfs")
-INFORMED = frozenset({"astar", "gbfs"})
+BEST_FIRST = ("bfs", "ucs", "astar", "gbfs")
+STEPPABLE = (*BEST_FIRST, "ehc")
+INFORMED = frozenset({"astar", "gbfs", "ehc"})
 TEST_ON_GENERATION = frozenset({"bfs", "gbfs"})
 
 
@@ -62,43 +74,22 @@ class Node:
         return f"n{self.id}"
 
 
-class SteppingSearch:
-    """One of :data:`STEPPABLE` strategies on ``task``, advanced by :meth:`step`.
-
-    ``status`` is ``"running"`` until the search ends ``"solved"`` or ``"unsolvable"``.
-    A* and GBFS use ``heuristic`` (by default the fast strategies' defaults: Blind for A*,
-    which keeps it optimal, GoalCount for GBFS); BFS and UCS take none.
+class Stepper:
+    """What every stepped search keeps and shows: the tree of :class:`Node` objects (by
+    state, ``nodes``, and by id, ``by_id``), the ids expanded in order (``closed``), the
+    goal once found, and ``status``: ``"running"`` until the search ends (``"solved"``,
+    ``"unsolvable"`` or, for EHC, ``"failed"``). Subclasses define :meth:`step`,
+    :meth:`frontier` and :meth:`priority`.
     """
 
-    def __init__(self, task: Task, strategy: str = "astar",
-                 heuristic: Heuristic | None = None) -> None:
-        if strategy not in STEPPABLE:
-            raise ValueError(f"cannot step search strategy '{strategy}': choose one of "
-                             f"{', '.join(STEPPABLE)}")
-        if heuristic is not None and strategy not in INFORMED:
-            raise ValueError(f"search strategy '{strategy}' takes no heuristic")
-        self.task, self.strategy = task, strategy
-        if strategy == "astar":
-            self.heuristic: Heuristic | None = heuristic or Blind(task)
-        elif strategy == "gbfs":
-            self.heuristic = heuristic or GoalCount(task)
-        else:
-            self.heuristic = None
+    def __init__(self, task: Task, strategy: str, heuristic: Heuristic | None) -> None:
+        self.task, self.strategy, self.heuristic = task, strategy, heuristic
         self.nodes: dict[State, Node] = {}
         self.by_id: list[Node] = []
         self.closed: list[int] = []          # ids of expanded nodes, in expansion order
         self.generated = 0
         self.goal: Node | None = None
         self.status = "running"
-        self._heap: list[tuple] = []
-        self._tie = count()
-        root = self._new_node(task.init, 0.0, 0, None, None)
-        if strategy in TEST_ON_GENERATION and task.is_goal(task.init):
-            self._finish(root)
-        elif root.h == inf:
-            self.status = "unsolvable"
-        else:
-            self._push(root)
 
     # --- what the explorer shows --------------------------------------------------------
 
@@ -110,10 +101,10 @@ class SteppingSearch:
     def done(self) -> bool:
         return self.status != "running"
 
-    def frontier(self) -> list[Node]:
-        """The nodes waiting to be expanded, in the order they will be (stale entries,
-        left behind by a cheaper path, are not shown)."""
-        return [self.by_id[entry[-1]] for entry in sorted(self._heap) if self._live(entry)]
+    @property
+    def current(self) -> Node | None:
+        """The state a local search stands on; None for the best-first searches."""
+        return None
 
     def edges(self) -> list[tuple[int, int, str]]:
         """The search tree as ``(parent id, child id, action)`` triples."""
@@ -132,6 +123,73 @@ class SteppingSearch:
         if self.goal is None:
             return []
         return [n.op for n in self.path(self.goal)[1:]]
+
+    def run(self, max_steps: int | None = None) -> int:
+        """Step until the search ends or ``max_steps`` expansions; the expansions made."""
+        steps = 0
+        while (max_steps is None or steps < max_steps) and self.step() is not None:
+            steps += 1
+        return steps
+
+    def __iter__(self) -> Iterator[Node]:
+        """The expanded nodes, one per iteration, until the search ends."""
+        while (node := self.step()) is not None:
+            yield node
+
+    def _new_node(self, state: State, h: float | None, parent: Node | None,
+                  op: Operator | None) -> Node:
+        g, depth = (0.0, 0) if parent is None else (parent.g + op.cost, parent.depth + 1)
+        node = Node(len(self.by_id), state, g, depth, h,
+                    None if parent is None else parent.id, op)
+        self.nodes[state] = node
+        self.by_id.append(node)
+        return node
+
+    def _finish(self, node: Node) -> None:
+        self.goal, self.status = node, "solved"
+
+
+def make_stepper(task: Task, strategy: str = "astar",
+                 heuristic: Heuristic | None = None) -> Stepper:
+    """The stepped search of ``strategy`` (one of :data:`STEPPABLE`) on ``task``."""
+    if strategy == "ehc":
+        return SteppingEHC(task, heuristic)
+    return SteppingSearch(task, strategy, heuristic)
+
+
+class SteppingSearch(Stepper):
+    """One of the :data:`BEST_FIRST` strategies on ``task``, advanced by :meth:`step`.
+
+    A* and GBFS use ``heuristic`` (by default the fast strategies' defaults: Blind for A*,
+    which keeps it optimal, GoalCount for GBFS); BFS and UCS take none.
+    """
+
+    def __init__(self, task: Task, strategy: str = "astar",
+                 heuristic: Heuristic | None = None) -> None:
+        if strategy not in BEST_FIRST:
+            raise ValueError(f"cannot step search strategy '{strategy}' best-first: choose "
+                             f"one of {', '.join(BEST_FIRST)}")
+        if heuristic is not None and strategy not in INFORMED:
+            raise ValueError(f"search strategy '{strategy}' takes no heuristic")
+        if strategy == "astar":
+            heuristic = heuristic or Blind(task)
+        elif strategy == "gbfs":
+            heuristic = heuristic or GoalCount(task)
+        super().__init__(task, strategy, heuristic)
+        self._heap: list[tuple] = []
+        self._tie = count()
+        root = self._evaluated_node(task.init, None, None)
+        if strategy in TEST_ON_GENERATION and task.is_goal(task.init):
+            self._finish(root)
+        elif root.h == inf:
+            self.status = "unsolvable"
+        else:
+            self._push(root)
+
+    def frontier(self) -> list[Node]:
+        """The nodes waiting to be expanded, in the order they will be (stale entries,
+        left behind by a cheaper path, are not shown)."""
+        return [self.by_id[entry[-1]] for entry in sorted(self._heap) if self._live(entry)]
 
     def priority(self, node: Node) -> tuple[float, ...]:
         """The key ordering the frontier: see the table in the module docstring."""
@@ -164,18 +222,6 @@ class SteppingSearch:
             return node
         return None
 
-    def run(self, max_steps: int | None = None) -> int:
-        """Step until the search ends or ``max_steps`` expansions; the expansions made."""
-        steps = 0
-        while (max_steps is None or steps < max_steps) and self.step() is not None:
-            steps += 1
-        return steps
-
-    def __iter__(self) -> Iterator[Node]:
-        """The expanded nodes, one per iteration, until the search ends."""
-        while (node := self.step()) is not None:
-            yield node
-
     def _expand(self, node: Node) -> None:
         self.closed.append(node.id)
         reopens = self.strategy in ("ucs", "astar")
@@ -188,20 +234,16 @@ class SteppingSearch:
                     known.g, known.depth, known.parent, known.op = g, node.depth + 1, node.id, op
                     self._push(known)
                 continue
-            child = self._new_node(state, g, node.depth + 1, node.id, op)
+            child = self._evaluated_node(state, node, op)
             if self.strategy in TEST_ON_GENERATION and self.task.is_goal(state):
                 self._finish(child)
                 return
             if child.h != inf:              # a dead end stays in the tree, never queued
                 self._push(child)
 
-    def _new_node(self, state: State, g: float, depth: int, parent: int | None,
-                  op: Operator | None) -> Node:
+    def _evaluated_node(self, state: State, parent: Node | None, op: Operator | None) -> Node:
         h = self.heuristic(state) if self.heuristic is not None else None
-        node = Node(len(self.by_id), state, g, depth, h, parent, op)
-        self.nodes[state] = node
-        self.by_id.append(node)
-        return node
+        return self._new_node(state, h, parent, op)
 
     def _push(self, node: Node) -> None:
         """Queue ``node``; the entry remembers its g, so that it can be told stale later."""
@@ -210,5 +252,77 @@ class SteppingSearch:
     def _live(self, entry: tuple) -> bool:
         return entry[-2] == self.by_id[entry[-1]].g
 
-    def _finish(self, node: Node) -> None:
-        self.goal, self.status = node, "solved"
+
+class SteppingEHC(Stepper):
+    """Enforced hill-climbing on ``task``, one expansion per :meth:`step`, by running
+    :func:`~sgkit.search.hill_climbing.enforced_hill_climbing_steps` itself.
+
+    Besides the tree, it shows where EHC stands: :attr:`current` (the state it has
+    committed to), :attr:`plateau` (which breadth-first search is running, and whether it
+    uses helpful actions only) and :attr:`jumps` (each ``(from, to)`` move to a better
+    state). Each plateau search is a fresh breadth-first search, as in EHC, so a state met
+    in two of them appears twice in the tree. ``result`` is EHC's own
+    :class:`~sgkit.search.result.PlanResult` once it has ended.
+    """
+
+    def __init__(self, task: Task, heuristic: Heuristic | None = None) -> None:
+        super().__init__(task, "ehc", heuristic or GoalCount(task))
+        self.stats = SearchStats()
+        self.jumps: list[tuple[Node, Node]] = []
+        self.plateau: tuple[int, bool] | None = None     # (number, helpful actions only)
+        self.result: PlanResult | None = None
+        self._run = enforced_hill_climbing_steps(task, self.heuristic, stats=self.stats)
+        self._current = self._new_node(task.init, None, None, None)
+        self._plateau_nodes: dict[State, Node] = {}      # this plateau search's nodes
+        self._queue: list[State] = []
+        first = self._next()                               # evaluates the initial state
+        if first is not None:
+            self._current.h = first.value
+            if first.value == inf:
+                self._next()                                # EHC stops: a dead end
+
+    @property
+    def current(self) -> Node:
+        return self._current
+
+    def frontier(self) -> list[Node]:
+        """The plateau search's queue, first in first out."""
+        return [self._plateau_nodes[state] for state in self._queue]
+
+    def priority(self, node: Node) -> tuple[float, ...]:
+        """Breadth-first: the number of steps from the current state."""
+        return (node.depth - self._current.depth,)
+
+    def step(self) -> Node | None:
+        """One expansion of EHC; None once it has ended (``status`` says how)."""
+        if self.done or (event := self._next()) is None:
+            return None
+        if self.plateau is None or self.plateau[0] != event.plateau:
+            self.plateau = (event.plateau, event.helpful_only)
+            self._plateau_nodes = {self._current.state: self._current}
+        node = self._plateau_nodes[event.expanded]
+        self.closed.append(node.id)
+        for op, state, h in event.children:
+            self._plateau_nodes[state] = self._new_node(state, h, node, op)
+        self._queue = [state for state, _ in event.frontier]
+        if event.better is not None:
+            better = self._plateau_nodes[event.better]
+            self.jumps.append((self._current, better))
+            self._current, self._queue = better, []
+            if self.task.is_goal(better.state):
+                self._next()                                # EHC ends without expanding
+        self.generated = self.stats.generated
+        return node
+
+    def _next(self) -> EHCStep | None:
+        """Advance EHC's generator; at its end, record its result and return None."""
+        try:
+            return next(self._run)
+        except StopIteration as end:
+            self.result = end.value
+            self.generated = self.stats.generated
+            if self.result.solved:
+                self._finish(self._current)
+            else:
+                self.status = self.result.reason
+            return None
