@@ -296,6 +296,29 @@ def test_search_explorer_draws_the_tree_as_it_grows():
             assert pane.positions[child][1] == pane.positions[parent][1] - 1
 
 
+def test_search_explorer_steps_ehc_across_a_plateau_as_the_plain_ehc_runs():
+    """GBFS against EHC: the EHC pane shows the current state, the plateau search and the
+    jumps, and ends with the plain EHC's plan and expansions."""
+    explorer = SearchExplorer(blocks=5, seed=2, left="gbfs", right="ehc", heuristic="goalcount")
+    gbfs, ehc = explorer.panes
+    assert gbfs.current_text.value == ""
+    assert "<b>current state</b>: n0 (g = 0, h = " in ehc.current_text.value
+    explorer.step()
+    assert "plateau search 1 from it, with all operators" in ehc.current_text.value
+    while not ehc.search.jumps:
+        explorer.step()
+    a, b = ehc.search.jumps[0]
+    assert f"last jump n0 &rarr; {b.label}" in ehc.current_text.value
+    assert f"h {a.h:g} &rarr; {b.h:g}" in ehc.current_text.value
+    explorer.finish()
+    fast = search(explorer.task, "ehc", make_heuristic("goalcount", explorer.task))
+    assert ehc.search.status == "solved" and ehc.search.expanded == fast.expanded
+    assert f"plan of {fast.length} steps" in ehc.summary.value
+    assert [op.name for op in ehc.search.plan] == fast.actions
+    assert png_of(ehc.picture)
+    assert set(ehc.positions) == {n.id for n in ehc.search.by_id}
+
+
 # --- ImportanceExplorer -------------------------------------------------------------------
 
 def test_importance_explorer_keeps_what_one_shot_planning_keeps():

@@ -2,11 +2,15 @@
 
 Thesis 2.3 compares search strategies by what they expand. Reading expansion counts is one
 thing; watching the frontier fill up in rings under BFS while A* pushes a narrow wedge
-towards the goal is another. The explorer steps two :class:`~sgkit.search.stepping.
-SteppingSearch` objects on the same small problem, one Step button advancing both, and shows
+towards the goal is another. The explorer steps two searches
+(:func:`~sgkit.search.stepping.make_stepper`) on the same small problem, one Step button advancing both, and shows
 for each: the frontier in the order it will be expanded, with every node's ``g`` and ``h``;
 the closed list; the last expanded state; and the search tree drawn as it grows (expanded
-nodes blue, frontier orange, the goal green, the plan's edges thick).
+nodes blue, frontier orange, the goal green, the plan's edges thick). Enforced hill-climbing
+(``ehc``) is stepped too, by its own code (:class:`~sgkit.search.stepping.SteppingEHC`): its
+pane adds the state EHC stands on with its h, the plateau search in progress (helpful
+actions only, or all operators) and its jumps to better states, and the tree draws EHC's
+committed path in purple, so that greedy search and EHC can be watched on one plateau.
 
 As with :class:`~sgkit.widgets.PlanExplorer`, the buttons call plain methods
 (:meth:`SearchExplorer.step`, :meth:`~SearchExplorer.finish`, :meth:`~SearchExplorer.reset`)
@@ -26,7 +30,7 @@ from matplotlib.lines import Line2D
 from ..domains.blocks import blocks_domain, generate
 from ..grounding import Task, ground
 from ..heuristics import HEURISTICS, make_heuristic
-from ..search.stepping import INFORMED, STEPPABLE, Node, SteppingSearch
+from ..search.stepping import INFORMED, STEPPABLE, Node, Stepper, make_stepper
 from .figures import show_figure
 
 FRONTIER_ROWS = 12           # frontier entries listed; the rest are counted
@@ -35,6 +39,7 @@ FINISH_LIMIT = 20_000        # expansions "Run to end" makes at most per pane an
 LABEL_LIMIT = 80             # trees with more nodes are drawn without node names
 COLOURS = {"closed": "#4e79a7", "frontier": "#f28e2b", "goal": "#59a14f", "other": "#c8c8c8"}
 LEGEND = ("expanded", "frontier", "goal", "dead end")
+COMMITTED = "#9467bd"        # EHC's path so far, from the root to its current state
 
 
 class SearchPane:
@@ -44,14 +49,15 @@ class SearchPane:
         self.strategy = w.Dropdown(options=STEPPABLE, value=strategy, description="search")
         self.heuristic = w.Dropdown(options=HEURISTICS, value=heuristic, description="heuristic")
         self.summary = w.HTML()
+        self.current_text = w.HTML()
         self.last_text = w.HTML()
         self.picture = w.Output()
         self.frontier_text = w.HTML()
         self.closed_text = w.HTML()
-        self.box = w.VBox([self.strategy, self.heuristic, self.summary, self.picture,
-                           self.last_text, self.frontier_text, self.closed_text],
+        self.box = w.VBox([self.strategy, self.heuristic, self.summary, self.current_text,
+                           self.picture, self.last_text, self.frontier_text, self.closed_text],
                           layout=w.Layout(width="50%"))
-        self.search: SteppingSearch | None = None
+        self.search: Stepper | None = None
         self.last: Node | None = None
         self.figure: Figure | None = None
         self.positions: dict[int, tuple[float, float]] = {}
@@ -60,7 +66,7 @@ class SearchPane:
         informed = self.strategy.value in INFORMED
         self.heuristic.disabled = not informed
         h = make_heuristic(self.heuristic.value, task) if informed else None
-        self.search, self.last = SteppingSearch(task, self.strategy.value, h), None
+        self.search, self.last = make_stepper(task, self.strategy.value, h), None
 
     def step(self) -> None:
         node = self.search.step()
@@ -78,6 +84,7 @@ class SearchPane:
         self.summary.value = (f"<b>{html.escape(name)}</b>: {search.expanded} expanded, "
                               f"{len(frontier)} in the frontier, {search.generated} generated; "
                               f"{outcome}")
+        self.current_text.value = local_search_text(search)
         self.last_text.value = self._last_expanded()
         self.frontier_text.value = frontier_table(search, frontier)
         closed = [search.by_id[i].label for i in search.closed[-CLOSED_SHOWN:]]
@@ -165,7 +172,26 @@ def node_values(node: Node) -> str:
     return values if node.h is None else f"{values}, h = {node.h:g}"
 
 
-def frontier_table(search: SteppingSearch, frontier: list[Node]) -> str:
+def local_search_text(search: Stepper) -> str:
+    """Where a local search (EHC) stands: its current state and h, the plateau search
+    running from it, and its last jump; empty for the best-first searches."""
+    current = search.current
+    if current is None:
+        return ""
+    text = f"<b>current state</b>: {current.label} ({node_values(current)})"
+    if search.plateau is not None and not search.done:
+        number, helpful_only = search.plateau
+        ops = "helpful actions only" if helpful_only else "all operators"
+        text += (f"; breadth-first plateau search {number + 1} from it, with {ops}, "
+                 "for a state of smaller h")
+    if search.jumps:
+        a, b = search.jumps[-1]
+        text += (f"; last jump {a.label} &rarr; {b.label} over {b.depth - a.depth} "
+                 f"action(s), h {a.h:g} &rarr; {b.h:g} ({len(search.jumps)} jumps)")
+    return text
+
+
+def frontier_table(search: Stepper, frontier: list[Node]) -> str:
     """The frontier as an HTML table, in expansion order: node, action, g, h, key."""
     rows = "".join(
         f"<tr><td>{n.label}</td><td><code>{html.escape(n.op.name if n.op else '-')}</code></td>"
@@ -179,7 +205,7 @@ def frontier_table(search: SteppingSearch, frontier: list[Node]) -> str:
             f"{rows}{tail}</table>")
 
 
-def tree_positions(search: SteppingSearch) -> dict[int, tuple[float, float]]:
+def tree_positions(search: Stepper) -> dict[int, tuple[float, float]]:
     """A layered tree layout: y is minus the depth, leaves take consecutive x slots in
     depth-first order and a parent sits above the middle of its children."""
     children: dict[int, list[int]] = {}
@@ -202,13 +228,14 @@ def tree_positions(search: SteppingSearch) -> dict[int, tuple[float, float]]:
     return positions
 
 
-def draw_search_tree(search: SteppingSearch, ax: Axes,
+def draw_search_tree(search: Stepper, ax: Axes,
                      last: Node | None = None) -> dict[int, tuple[float, float]]:
     """Draw the search tree into ``ax``; the node positions, by node id.
 
     Expanded nodes are blue, frontier nodes orange, the goal green, nodes generated but
-    never queued (dead ends) grey; the last expanded node is ringed in red and, once the
-    search is solved, the plan's edges are drawn thick.
+    never queued (dead ends, and for EHC the branches it abandoned) grey; the last expanded
+    node is ringed in red and, once the search is solved, the plan's edges are drawn thick
+    (before that, for EHC, the path to its current state, in purple).
     """
     graph = nx.DiGraph()
     graph.add_nodes_from(range(len(search.by_id)))
@@ -226,10 +253,12 @@ def draw_search_tree(search: SteppingSearch, ax: Axes,
     small = len(nodes) <= LABEL_LIMIT
     nx.draw_networkx_edges(graph, positions, ax=ax, arrows=False, edge_color="#999999",
                            width=0.8)
-    if goal is not None:
-        path = [n.id for n in search.path(search.goal)]
+    end, colour = ((search.goal, COLOURS["goal"]) if goal is not None else
+                   (search.current, COMMITTED))
+    if end is not None:
+        path = [n.id for n in search.path(end)]
         nx.draw_networkx_edges(graph, positions, edgelist=list(zip(path, path[1:])), ax=ax,
-                               arrows=False, edge_color=COLOURS["goal"], width=3.0)
+                               arrows=False, edge_color=colour, width=3.0)
     nx.draw_networkx_nodes(graph, positions, nodelist=nodes, ax=ax,
                            node_color=[COLOURS[kind(n)] for n in nodes],
                            node_size=260 if small else 40,
@@ -239,8 +268,11 @@ def draw_search_tree(search: SteppingSearch, ax: Axes,
     if small:
         nx.draw_networkx_labels(graph, positions, {n: f"n{n}" for n in nodes}, ax=ax,
                                 font_size=6, font_color="white")
-    ax.legend(handles=[Line2D([], [], marker="o", linestyle="", color=colour, label=name)
-                       for name, colour in zip(LEGEND, COLOURS.values())],
+    handles = [Line2D([], [], marker="o", linestyle="", color=colour, label=name)
+               for name, colour in zip(LEGEND, COLOURS.values())]
+    if search.current is not None:
+        handles.append(Line2D([], [], color=COMMITTED, linewidth=3.0, label="EHC's path"))
+    ax.legend(handles=handles,
               loc="upper left", fontsize=7, frameon=False)
     ax.set_title(f"{search.strategy}: {search.expanded} expanded")
     ax.set_axis_off()
