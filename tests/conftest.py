@@ -1,9 +1,10 @@
-"""Shared test fixtures: where the imported public PDDL files live, and the benchmark scripts
-as modules."""
+"""Shared test fixtures: where the imported public PDDL files live, the benchmark scripts
+as modules, and the wrong assignment submissions two test files grade."""
 
 from __future__ import annotations
 
 import importlib.util
+import math
 import random
 import sys
 from collections.abc import Callable
@@ -13,6 +14,7 @@ from types import ModuleType
 import pytest
 
 from sgkit.pddl import Domain, Problem, parse_domain, parse_problem
+from sgkit.search.common import extract_plan
 
 BENCHMARKS = Path(__file__).resolve().parent.parent / "benchmarks"
 EXTERNAL = Path(__file__).parent / "data" / "external"
@@ -85,3 +87,56 @@ def kitchen() -> tuple[Domain, Callable[..., Problem]]:
           (:init {init})
           (:goal (exists (?o - {wanted} ?r - counter) (and (cool ?o) (in ?o ?r)))))""", domain)
     return domain, task
+
+
+
+#: Wrong assignment submissions, as source text since nbgrader grades them inside a
+#: student's notebook; the checkers' own tests exec them (:func:`submitted`).
+WRONG_SUBMISSIONS = {
+    # h_max where h_add was asked for, the student's own code (sgkit's HMax is blocked)
+    "h_max_mistake": """def h_add(task, state):
+    cost = {fact: 0.0 for fact in state}
+    changed = True
+    while changed:
+        changed = False
+        for op in task.operators:
+            if all(fact in cost for fact in op.pre):
+                reached = op.cost + max((cost[fact] for fact in op.pre), default=0.0)
+                for fact in op.add:
+                    if reached < cost.get(fact, math.inf):
+                        cost[fact], changed = reached, True
+    return max((cost.get(fact, math.inf) for fact in task.goal), default=0.0)
+""",
+    # blind BFS looping over task.operators, never calling task.successors(): the
+    # shortcut that once reported 0 expansions (issue 15)
+    "blind_over_operators": """def greedy_best_first(task, h):
+    parents, frontier = {task.init: None}, [task.init]
+    for state in frontier:
+        if task.is_goal(state):
+            return extract_plan(parents, state)
+        for op in task.operators:
+            if op.applicable(state):
+                child = op.apply(state)
+                if child not in parents:
+                    parents[child] = (state, op)
+                    frontier.append(child)
+    return None
+""",
+}
+
+
+@pytest.fixture(scope="session")
+def wrong_submission() -> dict[str, str]:
+    """:data:`WRONG_SUBMISSIONS`: the wrong answers the checkers and nbgrader must catch."""
+    return WRONG_SUBMISSIONS
+
+
+@pytest.fixture(scope="session")
+def submitted() -> Callable[[str, str], Callable]:
+    """``submitted(source, name)``: the function ``name`` that a submission's source
+    defines, run as a notebook would (``math`` and sgkit's ``extract_plan`` imported)."""
+    def define(source: str, name: str) -> Callable:
+        namespace = {"math": math, "extract_plan": extract_plan}
+        exec(source, namespace)
+        return namespace[name]
+    return define

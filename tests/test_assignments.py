@@ -56,21 +56,6 @@ def h_add_answer(task, state):
     return answers("assignment1_h_add")["h_add"](task, state)
 
 
-def h_max_mistake(task, state):
-    """A student's h_max where h_add was asked for (their own code: sgkit's HMax is blocked)."""
-    cost = {fact: 0.0 for fact in state}
-    changed = True
-    while changed:
-        changed = False
-        for op in task.operators:
-            if all(fact in cost for fact in op.pre):
-                reached = op.cost + max((cost[fact] for fact in op.pre), default=0.0)
-                for fact in op.add:
-                    if reached < cost.get(fact, float("inf")):
-                        cost[fact], changed = reached, True
-    return max((cost.get(fact, float("inf")) for fact in task.goal), default=0.0)
-
-
 def search_answers():
     names = answers("assignment2_search")
     return names["greedy_best_first"], names["enforced_hill_climbing"]
@@ -135,8 +120,8 @@ def test_a_refusal_cannot_be_swallowed():
     assert not any(case.passed for case in report.cases)
 
 
-def test_h_add_checker_recognises_h_max():
-    report = check_h_add(h_max_mistake)
+def test_h_add_checker_recognises_h_max(wrong_submission, submitted):
+    report = check_h_add(submitted(wrong_submission["h_max_mistake"], "h_add"))
     hints = failed(report)
     assert "blocks-6: 6 states" in hints and "h_max" in hints["blocks-6: 6 states"]
     # h_max agrees where h_add is 0 or infinite: those cases pass.
@@ -339,22 +324,11 @@ def test_ploi_loss_checker_fails_a_loss_that_overflows():
 
 
 
-def test_search_checker_counts_expansions_on_the_operators():
+def test_search_checker_counts_expansions_on_the_operators(wrong_submission, submitted):
     """A blind BFS that loops over task.operators (never task.successors) is counted too,
     and fails the efficiency bound (the issue: it used to report 0 expansions)."""
-    def blind_over_operators(task, h):
-        parents, frontier = {task.init: None}, [task.init]
-        for state in frontier:
-            if task.is_goal(state):
-                return extract_plan(parents, state)
-            for op in task.operators:
-                if op.applicable(state):
-                    child = op.apply(state)
-                    if child not in parents:
-                        parents[child] = (state, op)
-                        frontier.append(child)
-        return None
-    report = check_search(blind_over_operators, search_answers()[1])
+    blind = submitted(wrong_submission["blind_over_operators"], "greedy_best_first")
+    report = check_search(blind, search_answers()[1])
     case = next(c for c in report.cases if c.name == "gbfs: blocks-6")
     assert not case.passed and int(case.got.split()[-2]) > 1000      # "..., N expansions"
     assert "order the frontier by h" in case.hint
@@ -500,8 +474,9 @@ def test_held_out_problems_are_not_the_practice_ones(monkeypatch):
     assert any(c.name.startswith("manylogistics") for c in held_out.cases)
 
 
-def test_a_report_grades_with_partial_credit_and_writes_json(tmp_path):
-    report = check_h_add(h_max_mistake)
+def test_a_report_grades_with_partial_credit_and_writes_json(tmp_path, wrong_submission,
+                                                            submitted):
+    report = check_h_add(submitted(wrong_submission["h_max_mistake"], "h_add"))
     passing = len(report.cases) - len(report.failed)
     assert 0 < passing < len(report.cases)
     score = report.grade(10, "h_add", tmp_path)

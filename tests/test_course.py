@@ -125,25 +125,11 @@ def h_add(task, state):
     return HAdd(task)(state)
 """
 
-H_MAX_MISTAKE = """def h_add(task, state):
-    cost = {fact: 0.0 for fact in state}
-    changed = True
-    while changed:
-        changed = False
-        for op in task.operators:
-            if all(fact in cost for fact in op.pre):
-                reached = op.cost + max((cost[fact] for fact in op.pre), default=0.0)
-                for fact in op.add:
-                    if reached < cost.get(fact, math.inf):
-                        cost[fact], changed = reached, True
-    return max((cost.get(fact, math.inf) for fact in task.goal), default=0.0)
-"""
-
-
-def test_nbgrader_grades_assignment_1(course):
+def test_nbgrader_grades_assignment_1(course, wrong_submission):
     """The model answer gets 10/10; calling sgkit's HAdd gets 0; h_max gets partial credit."""
     points = autograde(course, "assignment1_h_add", {
-        "alice": {}, "bob": {"h_add": H_ADD_SHORTCUT}, "carol": {"h_add": H_MAX_MISTAKE}})
+        "alice": {}, "bob": {"h_add": H_ADD_SHORTCUT},
+        "carol": {"h_add": wrong_submission["h_max_mistake"]}})
     assert points["alice"] == {"grade-h_add": 10.0}
     assert points["bob"] == {"grade-h_add": 0.0}
     assert 0 < points["carol"]["grade-h_add"] < 10
@@ -154,20 +140,6 @@ SEARCH_SHORTCUT = """from sgkit.search import greedy_best_first as sgkit_gbfs
 
 def greedy_best_first(task, h):
     return sgkit_gbfs(task, h).plan
-"""
-
-BLIND_OVER_OPERATORS = """def greedy_best_first(task, h):
-    parents, frontier = {task.init: None}, [task.init]
-    for state in frontier:
-        if task.is_goal(state):
-            return extract_plan(parents, state)
-        for op in task.operators:
-            if op.applicable(state):
-                child = op.apply(state)
-                if child not in parents:
-                    parents[child] = (state, op)
-                    frontier.append(child)
-    return None
 """
 
 LOSS_SHORTCUT = """from sgkit.learning.training import weighted_bce
@@ -220,10 +192,11 @@ def model_domain(course: Path) -> str:
 
 
 @pytest.mark.slow
-def test_nbgrader_grades_assignments_2_to_5(course):
+def test_nbgrader_grades_assignments_2_to_5(course, wrong_submission):
     """Each assignment: the model answers get every point, each wrong answer fewer."""
     search = autograde(course, "assignment2_search", {
-        "alice": {}, "bob": {"gbfs": SEARCH_SHORTCUT}, "carol": {"gbfs": BLIND_OVER_OPERATORS}})
+        "alice": {}, "bob": {"gbfs": SEARCH_SHORTCUT},
+        "carol": {"gbfs": wrong_submission["blind_over_operators"]}})
     assert search["alice"] == {"grade-search": 10.0}
     assert search["bob"]["grade-search"] <= 5 and search["carol"]["grade-search"] < 10
 

@@ -3,10 +3,11 @@
 Thesis 2.3 compares search strategies by what they expand. Reading expansion counts is one
 thing; watching the frontier fill up in rings under BFS while A* pushes a narrow wedge
 towards the goal is another. The explorer steps two searches
-(:func:`~sgkit.search.stepping.make_stepper`) on the same small problem, one Step button advancing both, and shows
-for each: the frontier in the order it will be expanded, with every node's ``g`` and ``h``;
-the closed list; the last expanded state; and the search tree drawn as it grows (expanded
-nodes blue, frontier orange, the goal green, the plan's edges thick). Enforced hill-climbing
+(:func:`~sgkit.search.stepping.make_stepper`) on the same small problem, one Step button
+advancing both, and shows for each: the frontier in the order it will be expanded, with
+every node's ``g`` and ``h``; the closed list; the last expanded state; and the search tree
+drawn as it grows (expanded nodes blue, frontier orange, the goal green, the plan's edges
+thick). Enforced hill-climbing
 (``ehc``) is stepped too, by its own code (:class:`~sgkit.search.stepping.SteppingEHC`): its
 pane adds the state EHC stands on with its h, the plateau search in progress (helpful
 actions only, or all operators) and its jumps to better states, and the tree draws EHC's
