@@ -31,6 +31,7 @@ test: venv test-data
 	$(PY) -m pytest -m "not slow"
 
 test-slow: venv test-data
+	$(PY) scripts/fetch_book_assets.py
 	$(PY) -m pytest -m slow
 
 lab: venv
@@ -46,7 +47,9 @@ screenshots: venv
 	$(PY) scripts/screenshots.py
 
 # The course as a website, every notebook executed (outputs only in build/book, never in git).
+# The widgets' and the maths' JavaScript comes from the npm registry, so the book reads offline.
 book: venv
+	$(PY) scripts/fetch_book_assets.py
 	$(PY) -m sphinx -b html -c book . build/book
 
 clean:
