@@ -22,6 +22,11 @@ operators, ``heuristic.evaluate``), which prunes most of the branching; where th
 breadth-first search finds nothing better, it is repeated with all operators. FF would
 instead hand the task to a complete best-first search; here that choice is left to the
 user (``gbfs``). Both searches ignore action costs: they count steps, as FF does.
+
+EHC is written once, as a generator that yields an :class:`EHCStep` after every expansion
+(:func:`enforced_hill_climbing_steps`): :func:`enforced_hill_climbing` runs it to its end,
+and :class:`~sgkit.search.stepping.SteppingEHC` advances it one step per click, so what
+the SearchExplorer shows is the very run the planner makes.
 """
 
 from __future__ import annotations
