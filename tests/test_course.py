@@ -4,12 +4,18 @@ In a scratch copy of ``course/``, ``nbgrader generate_assignment`` makes the stu
 versions (which must be the ones committed in ``notebooks/assignments/``, without solutions
 or the instructor's data), and ``nbgrader autograde`` grades submissions: the model answers
 get full points, and specific wrong answers, the shortcuts of issue 15 among them, get less.
+The README's nbgrader commands are run as written, through an exchange, from the release to
+the student's feedback.
 """
 
 from __future__ import annotations
 
+import csv
 import importlib.util
+import os
 import re
+import shlex
+import subprocess
 import sys
 from pathlib import Path
 
@@ -48,19 +54,25 @@ def nbgrader_cells(path: Path) -> dict[str, nbformat.NotebookNode]:
     return {c.metadata["nbgrader"]["grade_id"]: c for c in cells if "nbgrader" in c.metadata}
 
 
-def submit(course: Path, assignment: str, student: str, answers: dict[str, str]) -> None:
-    """A student's submission: the released notebook with the solution cells filled in,
+def answered(course: Path, assignment: str, released: Path, answers: dict[str, str],
+             folder: Path) -> None:
+    """Write into ``folder`` the ``released`` notebook with its solution cells filled in:
     the model answer (the source's solution region) where ``answers`` gives none."""
     source = nbgrader_cells(course / "source" / assignment / f"{assignment}.ipynb")
-    notebook = nbformat.read(course / "release" / assignment / f"{assignment}.ipynb", 4)
+    notebook = nbformat.read(released, 4)
     for cell in notebook.cells:
         grading = cell.metadata.get("nbgrader", {})
         if grading.get("solution"):
             cell.source = answers.get(grading["grade_id"],
                                       MARKERS.sub("", source[grading["grade_id"]].source))
-    folder = course / "submitted" / student / assignment
     folder.mkdir(parents=True, exist_ok=True)
     nbformat.write(notebook, folder / f"{assignment}.ipynb")
+
+
+def submit(course: Path, assignment: str, student: str, answers: dict[str, str]) -> None:
+    """A student's submission, put straight into ``submitted/`` (no exchange)."""
+    answered(course, assignment, course / "release" / assignment / f"{assignment}.ipynb",
+             answers, course / "submitted" / student / assignment)
 
 
 def autograde(course: Path, assignment: str, submissions: dict[str, dict[str, str]]
@@ -219,3 +231,55 @@ def test_nbgrader_grades_assignments_2_to_5(course, wrong_submission):
     assert ploi["alice"] == {"grade-incremental": 6.0, "grade-sufficient": 4.0}
     assert ploi["bob"]["grade-incremental"] == 0.0
     assert ploi["carol"]["grade-incremental"] < 6
+
+
+# --- the README's commands ---------------------------------------------------------------------
+
+EXCHANGED = {"release_assignment", "fetch_assignment", "submit", "collect", "release_feedback",
+             "fetch_feedback"}
+
+
+def readme_commands(after: str) -> dict[str, str]:
+    """The command lines of the README's code block that follows the text ``after``, by
+    nbgrader subcommand, their comments dropped."""
+    text = (ROOT / "README.md").read_text()
+    block = text[text.index(after):].split("```")[1]
+    lines = [line.split("#")[0].strip() for line in block.splitlines()]
+    return {shlex.split(line)[1]: line for line in lines if line}
+
+
+@pytest.mark.slow
+def test_the_readme_commands_release_collect_grade_and_return_feedback(tmp_path):
+    instructor = readme_commands("and from `course/`:")
+    student = readme_commands("A student, in a folder of their own:")
+    course = release.copy_course(tmp_path / "course")
+    exchange, home = tmp_path / "exchange", tmp_path / "student"
+    exchange.mkdir()
+    home.mkdir()
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMP_NUM_THREADS": "1",
+           "SGKIT_INSTRUCTOR": str(course / "instructor"),
+           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+
+    def run(commands: dict[str, str], step: str, cwd: Path) -> None:
+        argv = shlex.split(commands.pop(step))
+        if step in EXCHANGED:
+            argv.append(f"--Exchange.root={exchange}")
+        done = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True,
+                              timeout=900)
+        assert done.returncode == 0, (argv, done.stderr[-3000:])
+
+    run(instructor, "generate_assignment", course)
+    run(instructor, "release_assignment", course)
+    run(student, "fetch_assignment", home)
+    work = home / "assignment1_h_add"
+    answered(course, "assignment1_h_add", work / "assignment1_h_add.ipynb", {}, work)
+    run(student, "submit", home)
+    for step in ("collect", "autograde", "export", "generate_feedback", "release_feedback"):
+        run(instructor, step, course)
+    run(student, "fetch_feedback", home)
+    assert instructor == student == {}                  # every command of the README ran
+    with open(course / "grades.csv") as grades:
+        scores = [(row["assignment"], float(row["score"]), float(row["max_score"]))
+                  for row in csv.DictReader(grades)]
+    assert scores == [("assignment1_h_add", 10.0, 10.0)]
+    assert list((work / "feedback").glob("*/assignment1_h_add.html"))
