@@ -97,16 +97,18 @@ def test_fridge_ends_within_the_timeout(pddlgym_dir):
     assert done.wall <= 10 + EXIT_MARGIN and done.peak_mb <= 1024 + START_MB
 
 
-@pytest.mark.parametrize("argv", [["validate", DOMAIN, "{big}", DOMAIN],
-                                  ["prune", DOMAIN, "{big}", "--out", "{tmp}/pruned.pddl"],
-                                  ["sgplan", "generate", "--out", "{tmp}/sgplan"],
-                                  ["house", "generate", "--out", "{tmp}/houses"]],
+# house generate writes its 250 tasks in about 4.5 s on a quiet machine: it gets 1 s.
+@pytest.mark.parametrize("argv, limit", [(["validate", DOMAIN, "{big}", DOMAIN], LIMIT),
+                                         (["prune", DOMAIN, "{big}", "--out", "{tmp}/pruned.pddl"],
+                                          LIMIT),
+                                         (["sgplan", "generate", "--out", "{tmp}/sgplan"], LIMIT),
+                                         (["house", "generate", "--out", "{tmp}/houses"], 1)],
                          ids=["validate", "prune", "sgplan generate", "house generate"])
-def test_every_command_stops_at_its_timeout(big_problem, tmp_path, argv):
+def test_every_command_stops_at_its_timeout(big_problem, tmp_path, argv, limit):
     argv = [a.format(big=big_problem, tmp=tmp_path) for a in argv]
-    done = run_sgkit([*argv, "--timeout", str(LIMIT)])
-    assert_stopped(done, LIMIT, "sgkit: stopped: timeout while")
-    assert f"(the limit is {LIMIT} s)" in done.stderr
+    done = run_sgkit([*argv, "--timeout", str(limit)])
+    assert_stopped(done, limit, "sgkit: stopped: timeout while")
+    assert f"(the limit is {limit} s)" in done.stderr
 
 
 #: How late ``train`` may stop: it imports torch first, and loading torch's C library is
