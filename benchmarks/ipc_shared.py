@@ -1,12 +1,14 @@
 """Issue 11's targets on the eight IPC problems of tests/data/ipc/ and PDDLGym's derived ones.
 
 For each problem, as whole processes: ``sgkit check`` (parse and ground; its grounding time)
-and ``sgkit plan --timeout 60 --json`` (the default planner: lazy greedy search with h_FF
-and preferred operators). Every plan is replayed by :mod:`sgkit.validate` and, when its
+and ``sgkit plan --timeout 60 --json --search S`` for each search S asked for (by default
+``lazy-gbfs``, the default planner: lazy greedy search with h_FF and preferred operators,
+and ``lama``, LAMA-first's search). Every plan is replayed by :mod:`sgkit.validate` and, when its
 reader can read the domain (it has no ``:derived``), by unified-planning's validator.
 Writes ``benchmarks/ipc_shared.md``:
 
-    .venv/bin/python benchmarks/ipc_shared.py [--timeout 60] [--out benchmarks/ipc_shared.md]
+    .venv/bin/python benchmarks/ipc_shared.py [--timeout 60] [--searches lazy-gbfs,lama]
+        [--out benchmarks/ipc_shared.md]
 """
 
 from __future__ import annotations
@@ -76,7 +78,8 @@ def unified_planning_verdict(domain: Path, problem: Path, plan: list[str]) -> st
     return "valid" if result.status == ValidationResultStatus.VALID else "INVALID"
 
 
-def measure(name: str, domain: Path, problem: Path, timeout: float) -> dict:
+def measure(name: str, domain: Path, problem: Path, timeout: float,
+            searches: list[str]) -> dict:
     row = {"problem": f"{name} ({problem.name})"}
     code, out, wall = run([*SGKIT, "check", str(domain), str(problem), "--json",
                            "--timeout", str(timeout)], timeout + 30)
@@ -85,38 +88,47 @@ def measure(name: str, domain: Path, problem: Path, timeout: float) -> dict:
                     f"{check.get('ground_operators')} ops, {check.get('axioms')} axioms")
     row["grounding (s)"] = check.get("grounding_time", "")
     row["check wall (s)"] = round(wall, 2)
-    code, out, wall = run([*SGKIT, "plan", str(domain), str(problem), "--json",
-                           "--timeout", str(timeout)], timeout + 30)
-    result = json.loads(out) if out else {}
-    row["plan wall (s)"] = round(wall, 2)
-    row["solved"] = "yes" if result.get("solved") else (result.get("reason") or
-                                                        ("refused" if code == 2 else "killed"))
-    row["length"] = result.get("length", "") if result.get("solved") else ""
-    row["sgkit validate"] = row["unified-planning"] = ""
-    if result.get("solved"):
-        parsed_domain, parsed_problem = load(domain, problem)
-        row["sgkit validate"] = ("valid" if validate_plan(parsed_domain, parsed_problem,
-                                                          result["plan"]).valid else "INVALID")
-        row["unified-planning"] = ("cannot read :derived" if parsed_domain.derived else
-                                   unified_planning_verdict(domain, problem, result["plan"]))
+    for search in searches:
+        code, out, wall = run([*SGKIT, "plan", str(domain), str(problem), "--json",
+                               "--search", search, "--timeout", str(timeout)], timeout + 30)
+        result = json.loads(out) if out else {}
+        solved = result.get("solved")
+        row[f"{search}: plan wall (s)"] = round(wall, 2)
+        row[f"{search}: solved"] = "yes" if solved else (result.get("reason") or
+                                                         ("refused" if code == 2 else "killed"))
+        row[f"{search}: length"] = result.get("length", "") if solved else ""
+        row[f"{search}: sgkit validate"] = row[f"{search}: unified-planning"] = ""
+        if solved:
+            parsed_domain, parsed_problem = load(domain, problem)
+            row[f"{search}: sgkit validate"] = (
+                "valid" if validate_plan(parsed_domain, parsed_problem, result["plan"]).valid
+                else "INVALID")
+            row[f"{search}: unified-planning"] = (
+                "cannot read :derived" if parsed_domain.derived else
+                unified_planning_verdict(domain, problem, result["plan"]))
     return row
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0)
+    parser.add_argument("--searches", default="lazy-gbfs,lama",
+                        help="comma-separated sgkit searches to plan with (default: the "
+                             "default search, lazy-gbfs, and lama)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "ipc_shared.md")
     args = parser.parse_args()
+    searches = args.searches.split(",")
     load_before = load_average()
     rows = []
     for name, domain, problem in problems():
-        rows.append(measure(name, domain, problem, args.timeout))
+        rows.append(measure(name, domain, problem, args.timeout, searches))
         print(rows[-1], flush=True)
     columns = list(rows[0])
     lines = [
         "# IPC problems of tests/data/ipc and PDDLGym's derived-predicate domains",
         "",
-        f"`python benchmarks/ipc_shared.py --timeout {args.timeout:g}`, "
+        f"`python benchmarks/ipc_shared.py --timeout {args.timeout:g} --searches "
+        f"{args.searches}`, "
         f"{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {machine()}, load average "
         f"{load_before} before and {load_average()} after (a shared machine: wall times "
         "include waiting for a core).",
