@@ -43,7 +43,7 @@ from pyperplan.planner import _ground, _parse
 from pyperplan.search.searchspace import make_root_node
 
 import planner_speed                      # benchmarks/planner_speed.py, beside this one
-from sgkit.domains import pddlgym
+from sgkit.pddl import load
 from sgkit.grounding import ground
 from sgkit.heuristics.relaxation import HAdd, HFF, HMax, relaxed_effect
 from sgkit.search import Budget, search
@@ -99,7 +99,7 @@ def relaxed_plan_reaches_goal(task, plan, state) -> bool:
 
 
 def check(domain: Path, problem: Path, count: int, seed: int) -> dict[str, str]:
-    task = ground(*pddlgym.load(domain, problem))
+    task = ground(*load(domain, problem))
     unit, _ = unit_cost(task)
     mine = {"max": HMax(unit), "add": HAdd(unit), "ff": HFF(unit)}
     theirs_task, theirs = pyperplan_heuristics(domain, problem)
@@ -152,7 +152,7 @@ def fast_downward(domain: Path, problem: Path, config: str, timeout: float
 
 def searches(domain: Path, problem: Path, node_limit: int) -> list[dict[str, str]]:
     """lazy-gbfs with h_FF and lama on one problem, within ``node_limit`` expansions."""
-    task = ground(*pddlgym.load(domain, problem))
+    task = ground(*load(domain, problem))
     rows = []
     for strategy in ("lazy-gbfs", "lama"):
         h = HFF(task) if strategy == "lazy-gbfs" else None

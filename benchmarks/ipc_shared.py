@@ -22,8 +22,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from sgkit.bench.runner import load_average, machine
-from sgkit.domains.pddlgym import load
-from sgkit.pddl import write_domain
+from sgkit.pddl import load, write_domain
 from sgkit.validate import validate_plan
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -8,7 +8,7 @@ many irrelevant objects (the situation of thesis Figure 12) and on PDDLGym's gri
 logistics. It follows the usual rules of a planner comparison:
 
 * **Same input.** Every problem is written once as plain PDDL (PDDLGym's action predicates
-  removed, by :func:`sgkit.domains.pddlgym.load`) and all planners read those files.
+  removed, by :func:`sgkit.pddl.load`) and all planners read those files.
 * **Same algorithm where it is claimed.** pyperplan runs greedy best-first search with h_FF
   (``-s gbf -H hff``), as does ``sgkit --search gbfs``; sgkit's default (lazy greedy search
   with h_FF and preferred operators) is compared with Fast Downward's ``lazy_greedy`` with
@@ -53,7 +53,7 @@ import sgkit
 from sgkit.bench.runner import load_average as load_averages, machine as bench_machine
 from sgkit.domains import blocks, pddlgym
 from sgkit.errors import PDDLError
-from sgkit.pddl import Domain, Problem, write_domain, write_problem
+from sgkit.pddl import Domain, Problem, load, write_domain, write_problem
 from sgkit.validate import parse_plan, validate_plan
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -191,7 +191,7 @@ def plain_benchmarks(out: Path, group: str, source: Path, files: list[Path],
     """The first ``limit`` (default all) PDDLGym-style ``files`` of domain ``source``."""
     benchmarks = []
     for problem_file in files[:limit]:
-        domain, problem = pddlgym.load(source, problem_file)
+        domain, problem = load(source, problem_file)
         benchmarks.append(Benchmark(
             group, problem_file.stem,
             write_pddl(out / group / "domain.pddl", write_domain(domain)),
@@ -400,7 +400,7 @@ RUNNERS: dict[str, Callable[[Benchmark, float], tuple[Run, str | None]]] = {
 
 @cache
 def parsed(domain: Path, problem: Path) -> tuple[Domain, Problem]:
-    return pddlgym.load(domain, problem)
+    return load(domain, problem)
 
 
 def check_plan(run: Run, bench: Benchmark, plan_text: str) -> Run:

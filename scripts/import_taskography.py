@@ -30,10 +30,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-from sgkit.domains.pddlgym import load, load_domain, problem_files  # noqa: E402
+from sgkit.domains.pddlgym import problem_files  # noqa: E402
 from sgkit.domains.taskography import (DOMAINS, INDEX_FIELDS, SPLITS,  # noqa: E402
                                        read_index, scene_name)
 from sgkit.errors import PDDLError  # noqa: E402
+from sgkit.pddl import load, planning_domain  # noqa: E402
 from sgkit.grounding import ground  # noqa: E402
 
 SOURCE = ROOT.parent / "shared" / "taskography"
@@ -173,7 +174,7 @@ def import_taskography(source: Path, out: Path, splits: list[str], domains: list
                        jobs: int) -> list[dict]:
     for domain in domains:
         try:
-            load_domain(source / f"{domain}.pddl")
+            planning_domain(source / f"{domain}.pddl")
         except PDDLError as error:
             raise ValueError(str(error)) from None
     imported = {(domain, split): problem_files(source_folder(source, domain, split))

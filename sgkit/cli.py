@@ -87,7 +87,7 @@ def _plan(args: argparse.Namespace) -> int:
                              heuristic=args.heuristic, timeout=args.timeout,
                              node_limit=args.node_limit)
     else:                                  # guided planning (issue 5)
-        from .domains.pddlgym import load
+        from .pddl import load
 
         domain, problem = load(args.domain, args.problem)
         if args.guidance in ("ag", "policy"):      # Table 9's action baselines
@@ -140,7 +140,7 @@ def _guided_options(args: argparse.Namespace) -> None:
 # --- sgkit validate ------------------------------------------------------------------------
 
 def validate_command(args: argparse.Namespace) -> int:
-    from .domains.pddlgym import load
+    from .pddl import load
     from .pddl.parser import read_text
     from .validate import parse_constraint, parse_plan, validate_plan
 
@@ -189,7 +189,7 @@ def check_command(args: argparse.Namespace) -> int:
     ``check`` never overruns ``--timeout``, not even by the time it would take to free
     what an exploding grounding had built.
     """
-    from .domains.pddlgym import load
+    from .pddl import load
     from .pddl import typecheck
     from .pddl.lexer import read_sexpr
     from .pddl.parser import Parser, read_text

@@ -9,11 +9,10 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from .domains.pddlgym import load
 from .errors import GroundingLimit
 from .grounding import Task, ground
 from .heuristics import make_heuristic
-from .pddl import Domain, Problem
+from .pddl import Domain, Problem, load
 from .search import TAKES_HEURISTIC, search
 from .search.result import Budget, PlanResult
 

@@ -19,13 +19,12 @@ from pathlib import Path
 import pytest
 
 from sgkit.cli import main
-from sgkit.domains.pddlgym import load
 from sgkit.errors import GroundingLimit, PDDLError
 from sgkit.grounding import ground
 from sgkit.grounding.axioms import DNF_LIMIT, negated_conditions
 from sgkit.grounding.ground import Grounder
 from sgkit.heuristics import HEURISTICS, make_heuristic
-from sgkit.pddl import Atom, parse_domain, parse_problem, write_domain
+from sgkit.pddl import Atom, load, parse_domain, parse_problem, write_domain
 from sgkit.planner import solve, solve_task
 from sgkit.validate import validate_plan
 from sgkit.validate.semantics import World, derive, holds, strata

@@ -10,7 +10,7 @@ from sgkit import PDDLError
 from sgkit.domains import pddlgym
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.grounding import ground
-from sgkit.pddl import parse_domain, parse_problem
+from sgkit.pddl import load, parse_domain, parse_problem
 
 
 def naive_reachable_operators(domain, problem) -> set[str]:
@@ -53,7 +53,7 @@ def naive_reachable_operators(domain, problem) -> set[str]:
                                                 pytest.param("sokoban", 1, marks=pytest.mark.slow)])
 def test_ground_operators_equal_the_naive_relaxed_fixpoint(pddlgym_dir, domain_name, count):
     for problem_file in pddlgym.problem_files(pddlgym_dir / domain_name)[:count]:
-        domain, problem = pddlgym.load(pddlgym_dir / f"{domain_name}.pddl", problem_file)
+        domain, problem = load(pddlgym_dir / f"{domain_name}.pddl", problem_file)
         task = ground(domain, problem)
         assert {op.name for op in task.operators} == naive_reachable_operators(domain, problem)
 

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pytest
 
-from sgkit.domains import pddlgym
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.grounding import Task, ground
 from sgkit.grounding.task import Operator, State
@@ -21,7 +20,7 @@ from sgkit.heuristics import HEURISTICS, Heuristic, make_heuristic
 from sgkit.heuristics.cea import ContextEnhancedAdditive
 from sgkit.heuristics.landmarks import LandmarkCount, find_landmarks
 from sgkit.heuristics.relaxation import HAdd, HFF, HMax, relaxed_effect, relaxed_planning_graph
-from sgkit.pddl import parse_domain, parse_problem
+from sgkit.pddl import load, parse_domain, parse_problem
 from sgkit.search import Budget, search
 from sgkit.validate import validate_plan
 
@@ -82,7 +81,7 @@ def hand_task(domain_text: str, problem_text: str) -> Task:
 
 
 def pddlgym_task(domain: str, problem: str) -> Task:
-    return ground(*pddlgym.load(PDDLGYM / f"{domain}.pddl", PDDLGYM / domain / problem))
+    return ground(*load(PDDLGYM / f"{domain}.pddl", PDDLGYM / domain / problem))
 
 
 SMALL_TASKS = {
@@ -402,7 +401,7 @@ PROBLEMS = [("blocks", "problem3.pddl"), ("gripper", "prob03.pddl"), ("hanoi", "
 @pytest.mark.parametrize("domain_name, problem_name", PROBLEMS)
 def test_cea_and_lmcount_guide_lazy_greedy_search_to_valid_plans(pddlgym_dir, heuristic,
                                                                    domain_name, problem_name):
-    domain, problem = pddlgym.load(pddlgym_dir / f"{domain_name}.pddl",
+    domain, problem = load(pddlgym_dir / f"{domain_name}.pddl",
                                    pddlgym_dir / domain_name / problem_name)
     task = ground(domain, problem)
     result = search(task, "lazy-gbfs", make_heuristic(heuristic, task), Budget(node_limit=5000))

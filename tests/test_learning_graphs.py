@@ -6,10 +6,9 @@ import pytest
 import torch
 
 from sgkit.domains.blocks import blocks_domain, generate
-from sgkit.domains.pddlgym import load
 from sgkit.learning.graphs import (Vocabulary, disjoint_union, goal_atoms, object_graph,
                                    pile_positions)
-from sgkit.pddl import parse_domain, parse_problem
+from sgkit.pddl import load, parse_domain, parse_problem
 from sgkit.pddl.model import Atom
 
 # Piles: b on a (a on the table) and c alone. Goal: the tower a on c on b, a clear.

@@ -13,12 +13,11 @@ import pytest
 import torch
 
 from sgkit.domains.blocks import DOMAIN_FILE, blocks_domain, generate
-from sgkit.domains.pddlgym import load
 from sgkit.learning.graphs import object_graph
 from sgkit.learning.models import GAT, PLOIGNN, make_model, softmax_incoming
 from sgkit.learning.training import (TrainConfig, TrainedModel, _sample, train, train_command,
                                      weighted_bce)
-from sgkit.pddl import write_problem
+from sgkit.pddl import load, write_problem
 from sgkit.pddl.model import goal_objects
 from sgkit.planner import solve
 

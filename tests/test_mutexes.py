@@ -6,12 +6,11 @@ from collections import deque
 
 import pytest
 
-from sgkit.domains import pddlgym
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.grounding import Task, ground
 from sgkit.grounding.mutexes import finite_domain, mutex_groups
 from sgkit.grounding.task import State
-from sgkit.pddl import parse_domain, parse_problem
+from sgkit.pddl import load, load_domain, parse_domain, parse_problem
 
 # Two cities with a truck each and one airplane between their airports; two packages must
 # change cities. 2 * 2 * 2 * 7 * 7 = 392 reachable states.
@@ -37,7 +36,7 @@ LAMPS_PROBLEM = """(define (problem p) (:domain lamps) (:objects l1 l2 - lamp)
 
 
 def logistics(pddlgym_dir) -> Task:
-    domain, _ = pddlgym.load_domain(pddlgym_dir / "manylogistics.pddl")
+    domain = load_domain(pddlgym_dir / "manylogistics.pddl")
     return ground(domain, parse_problem(LOGISTICS_PROBLEM, domain))
 
 
@@ -49,8 +48,8 @@ def lamps(_) -> Task:
 TASKS = {
     "blocks-4": lambda _: ground(blocks_domain(), generate(4, 3, seed=1)),
     "blocks-5": lambda _: ground(blocks_domain(), generate(5, 4, seed=2)),
-    "gripper": lambda d: ground(*pddlgym.load(d / "gripper.pddl", d / "gripper" / "prob01.pddl")),
-    "hanoi": lambda d: ground(*pddlgym.load(d / "hanoi.pddl", d / "hanoi" / "problem1.pddl")),
+    "gripper": lambda d: ground(*load(d / "gripper.pddl", d / "gripper" / "prob01.pddl")),
+    "hanoi": lambda d: ground(*load(d / "hanoi.pddl", d / "hanoi" / "problem1.pddl")),
     "logistics": logistics,
     "lamps": lamps,
 }

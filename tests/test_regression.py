@@ -18,9 +18,9 @@ from pathlib import Path
 import pytest
 
 from sgkit.domains import blocks
-from sgkit.domains.pddlgym import load, problem_files
+from sgkit.domains.pddlgym import problem_files
 from sgkit.grounding import ConditionalEffect, Operator, Task, ground
-from sgkit.pddl import parse_domain, parse_problem
+from sgkit.pddl import load, parse_domain, parse_problem
 from sgkit.search import Budget, RegressionResult, regress, regression_plan, search
 from sgkit.search.regression import FactCosts, Mutexes
 from sgkit.validate import validate_plan

@@ -30,10 +30,10 @@ from pathlib import Path
 import pytest
 
 from sgkit.domains import blocks
-from sgkit.domains.pddlgym import load, problem_files
+from sgkit.domains.pddlgym import problem_files
 from sgkit.grounding import Task, ground
 from sgkit.heuristics import Heuristic, make_heuristic
-from sgkit.pddl import Domain, Problem, parse_domain, parse_problem
+from sgkit.pddl import Domain, Problem, load, parse_domain, parse_problem
 from sgkit.search import (SEARCHES, TAKES_HEURISTIC, Budget, PlanResult, greedy_best_first,
                           lazy_greedy_best_first, search, weighted_astar)
 from sgkit.validate import validate_plan
@@ -358,7 +358,7 @@ def test_searches_are_deterministic(case, strategy):
 
 DETERMINISM_SCRIPT = """
 import sys
-from sgkit.domains.pddlgym import load
+from sgkit.pddl import load
 from sgkit.grounding import ground
 from sgkit.heuristics import make_heuristic
 from sgkit.search import search

@@ -9,7 +9,7 @@ import pytest
 from sgkit.domains import pddlgym
 from sgkit.grounding import ground, successors
 from sgkit.grounding.successors import SuccessorGenerator, in_search_order
-from sgkit.pddl import parse_domain, parse_problem
+from sgkit.pddl import load, parse_domain, parse_problem
 
 from test_grounding import ADL, ADL_PROBLEM
 
@@ -66,7 +66,7 @@ def visited_states(task, rng: random.Random, walks: int = 20, steps: int = 15):
 def tasks(pddlgym_dir):
     for name in DOMAINS:
         problem_file = pddlgym.problem_files(pddlgym_dir / name)[0]
-        yield name, ground(*pddlgym.load(pddlgym_dir / f"{name}.pddl", problem_file))
+        yield name, ground(*load(pddlgym_dir / f"{name}.pddl", problem_file))
     for name, domain_text, problem_text in (("adl", ADL, ADL_PROBLEM),
                                             ("lamps", LAMPS, lamps_problem(7))):
         domain = parse_domain(domain_text)
@@ -120,7 +120,7 @@ def test_search_order_lists_operators_by_their_rarest_precondition(pddlgym_dir):
 
 
 def test_task_applicable_is_the_generators_answer(pddlgym_dir):
-    task = ground(*pddlgym.load(pddlgym_dir / "gripper.pddl",
+    task = ground(*load(pddlgym_dir / "gripper.pddl",
                                 pddlgym.problem_files(pddlgym_dir / "gripper")[0]))
     applicable = list(task.applicable(task.init))
     assert applicable and applicable == task.successor_generator.applicable(task.init)

@@ -15,7 +15,7 @@ from sgkit.bench.page import planner_line
 from sgkit.bench.planners import PLANNERS, domain_model
 from sgkit.bench.tasks import taskography_tasks
 from sgkit.domains import taskography
-from sgkit.domains.pddlgym import load_domain
+from sgkit.pddl import planning_domain
 from sgkit.learning.suites import TASKOGRAPHY_TRAIN, taskography_suite
 
 SMALL = "taskographyv2tiny1"       # Rearrangement(1), tiny: a few seconds a problem
@@ -81,7 +81,7 @@ def test_a_taskography_run_is_stored_validated_and_reported_beside_the_published
 
 
 def test_guided_planners_run_where_a_checkpoint_ships_for_the_domain():
-    domain = load_domain(taskography.domain_path(SMALL))[1]
+    domain = planning_domain(taskography.domain_path(SMALL))
     assert domain_model(domain).name == f"ploi-{SMALL}.pt"
     assert PLANNERS["ploi"].supports(domain) == domain_model(domain).is_file()
     command = PLANNERS["ploi-hierarchical"].command(taskography.domain_path(SMALL),
@@ -104,7 +104,7 @@ LIFTED = ("taskographyv4medium5", "taskographyv5medium5bagslots5")
 def test_each_domain_checkpoint_plans_an_unseen_problem_with_a_valid_plan(name, tmp_path):
     """The shipped model of each domain, through the command line, on problem 30, with the
     goal agenda (the configuration benchmarks/taskography.py measures)."""
-    model = Path(domain_model(load_domain(taskography.domain_path(name))[1]))
+    model = Path(domain_model(planning_domain(taskography.domain_path(name))))
     problem = taskography.problem_paths(name)[TASKOGRAPHY_TRAIN]
     done = subprocess.run([sys.executable, "-m", "sgkit.cli", "plan",
                            str(taskography.domain_path(name)), str(problem), "--guidance",

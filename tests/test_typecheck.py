@@ -11,8 +11,7 @@ import pytest
 
 from sgkit import PDDLError
 from sgkit.cli import main
-from sgkit.domains.pddlgym import load
-from sgkit.pddl import parse_domain, parse_problem, typecheck
+from sgkit.pddl import load, parse_domain, parse_problem, typecheck
 
 SHOP = """(define (domain shop)
   (:requirements :typing :adl :action-costs)

@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 
 from sgkit import PDDLError
-from sgkit.domains.pddlgym import load, problem_files
-from sgkit.pddl import Atom, Or, parse_domain, parse_problem, write_domain, write_problem
+from sgkit.domains.pddlgym import problem_files
+from sgkit.pddl import Atom, Or, load, parse_domain, parse_problem, write_domain, write_problem
 from sgkit.validate import (SafetyConstraint, ValidationReport, parse_constraint, parse_plan,
                             validate_plan)
 

@@ -33,7 +33,7 @@ from ..domains.blocks import blocks_domain, generate
 from ..domains.sgplan import make_spec, sgplan_domain, task_problem
 from ..grounding import Task, ground
 from ..grounding.task import State
-from ..pddl import Domain, Problem
+from ..pddl import Domain, Problem, load
 
 #: The seed of the practice problems a student's own check runs on.
 PRACTICE_SEED = 6021
@@ -70,7 +70,7 @@ def pddlgym_problem(domain: str, problem: str) -> HeldOut:
         raise MissingData(f"{problem_file} is missing: the held-out problems include PDDLGym's; "
                           "run `python scripts/fetch_test_data.py` in the sgkit checkout (it "
                           "unpacks the pddlgym==0.0.7 wheel from PyPI into tests/data/external)")
-    return HeldOut(f"{domain}/{problem_file.stem}", *pddlgym.load(domain_file, problem_file))
+    return HeldOut(f"{domain}/{problem_file.stem}", *load(domain_file, problem_file))
 
 
 def _sgplan_kitchen(seed: int) -> HeldOut:

@@ -18,7 +18,8 @@ and then judge nothing. Per object, only the plan's own harm counts, as
 
 from __future__ import annotations
 
-from ..pddl.model import And, Atom, Exists, Forall, Formula, Imply, Not, Or, Problem
+from ..pddl.model import Atom, Not, Problem
+from ..pddl.walk import scoped_atoms
 from ..validate import SafetyConstraint
 
 
@@ -41,23 +42,5 @@ def sgplan_constraints(problem: Problem) -> list[SafetyConstraint]:
 def lit_by_goal(problem: Problem) -> set[str]:
     """The objects and types the goal asks to be on: ``(ison ?lamp)`` with ``?lamp`` of a
     type makes the type exempt, ``(ison lamp_1)`` the object."""
-    found: set[str] = set()
-
-    def walk(formula: Formula, types: dict[str, tuple[str, ...]]) -> None:
-        if isinstance(formula, Atom):
-            if formula.predicate == "ison":
-                for arg in formula.args:
-                    found.update(types.get(arg, (arg,)))
-        elif isinstance(formula, (Exists, Forall)):
-            walk(formula.body, {**types, **{v.name: v.types for v in formula.variables}})
-        elif isinstance(formula, (And, Or)):
-            for part in formula.parts:
-                walk(part, types)
-        elif isinstance(formula, Not):
-            walk(formula.formula, types)
-        elif isinstance(formula, Imply):
-            walk(formula.condition, types)
-            walk(formula.consequence, types)
-
-    walk(problem.goal, {})
-    return found
+    return {name for atom, types in scoped_atoms(problem.goal) if atom.predicate == "ison"
+            for arg in atom.args for name in types.get(arg, (arg,))}

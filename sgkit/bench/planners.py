@@ -42,8 +42,7 @@ from pathlib import Path
 
 import sgkit
 
-from ..domains.pddlgym import load_domain
-from ..pddl import Domain
+from ..pddl import Domain, planning_domain
 
 # Fast Downward's exit codes (its driver's returncodes.py): a plan found (0, or 1-3 when an
 # anytime search then ran out of memory or time), no plan, proven (10: by the translator,
@@ -192,7 +191,7 @@ class SgkitGuided(Sgkit):
 
 @cache
 def parse_domain_file(path: Path) -> Domain:
-    return load_domain(path)[1]
+    return planning_domain(path)
 
 
 # --- Fast Downward ---------------------------------------------------------------------------

@@ -44,10 +44,9 @@ from typing import Callable, Iterable, Iterator
 
 import sgkit
 
-from ..domains.pddlgym import load_domain
 from ..domains.sgplan import well_posed
 from ..errors import PDDLError
-from ..pddl import Domain, Problem, load_problem
+from ..pddl import Domain, Problem, load_problem, planning_domain
 from ..pddl.writer import write_domain, write_problem
 from ..search.result import PlanResult
 from ..validate import parse_plan, validate_plan
@@ -122,7 +121,7 @@ def kill_group(process: subprocess.Popen) -> None:
 @cache
 def parsed_domain(path: str) -> Domain:
     """The domain (PDDLGym action predicates removed), parsed once per worker process."""
-    return load_domain(path)[1]
+    return planning_domain(path)
 
 
 def read_task(task: BenchTask) -> tuple[Domain, Problem]:

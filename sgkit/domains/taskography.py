@@ -19,8 +19,8 @@ import re
 from pathlib import Path
 
 from ..paths import data_dir
+from .. import pddl
 from ..pddl import Domain, Problem
-from .pddlgym import load as load_pddlgym
 from .pddlgym import problem_files
 
 #: The eight domains sgkit imports: Rearrangement(1) and (10) and Courier(n=10, k=10) on the
@@ -67,7 +67,7 @@ def problem_paths(name: str, split: str = "train") -> list[Path]:
 
 def load(name: str, problem_path: str | Path) -> tuple[Domain, Problem]:
     """A Taskography problem of domain ``name``, ready for a planner."""
-    return load_pddlgym(domain_path(name), problem_path)
+    return pddl.load(domain_path(name), problem_path)
 
 
 def scene_name(problem_text: str) -> str:

@@ -39,24 +39,12 @@ import math
 from dataclasses import dataclass, field
 
 from ..errors import PDDLError
-from ..pddl.model import (And, Atom, DerivedRule, Exists, Forall, Formula, Not, Or, TypedName,
-                          is_variable)
+from ..pddl.model import And, Atom, DerivedRule, Exists, Forall, Formula, Not, Or, TypedName
+from ..pddl.walk import free_variables
 from .normalize import ObjectsByType, negation_normal_form
 
 DNF_LIMIT = 16       # the largest disjunctive normal form kept rather than compiled away
 _CAP = DNF_LIMIT + 1
-
-
-def free_variables(formula: Formula) -> list[str]:
-    """The variables ``formula`` mentions but does not quantify, in order of appearance."""
-    if isinstance(formula, Atom):
-        return [a for a in formula.args if is_variable(a)]
-    if isinstance(formula, Not):
-        return free_variables(formula.formula)
-    if isinstance(formula, (And, Or)):
-        return list(dict.fromkeys(v for p in formula.parts for v in free_variables(p)))
-    bound = {v.name for v in formula.variables}
-    return [v for v in free_variables(formula.body) if v not in bound]
 
 
 @dataclass

@@ -35,8 +35,9 @@ from ..errors import GroundingLimit, PDDLError
 from ..pddl.model import TRUE, Action, Atom, Domain, Increase, Literal, Problem, TypedName
 from ..pddl.parser import undeclared_constants
 from .axioms import ConditionCompiler, layers, negated_conditions
+from ..pddl.walk import substitute
 from .normalize import (Conjunction, FlatEffect, ObjectsByType, bindings, disjunctive_normal_form,
-                        flatten_effect, substitute)
+                        flatten_effect)
 from .task import Axiom, ConditionalEffect, Operator, Task
 
 Fact = tuple[str, tuple[str, ...]]      # (predicate, arguments), e.g. ("on", ("a", "b"))

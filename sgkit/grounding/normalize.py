@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 from ..pddl.model import (And, AndEffect, Atom, Effect, Exists, Forall, ForallEffect, Formula,
                           Imply, Increase, Literal, Not, Or, TypedName, When)
+from ..pddl.walk import substitute
 
 ObjectsByType = dict[str, list[str]]
 
@@ -28,19 +29,6 @@ class Conjunction:
 
     parameters: tuple[TypedName, ...]
     literals: tuple[tuple[Atom, bool], ...]
-
-
-def substitute(formula: Formula, binding: dict[str, str]) -> Formula:
-    if isinstance(formula, Atom):
-        return Atom(formula.predicate, tuple(binding.get(a, a) for a in formula.args))
-    if isinstance(formula, Not):
-        return Not(substitute(formula.formula, binding))
-    if isinstance(formula, (And, Or)):
-        return type(formula)(tuple(substitute(p, binding) for p in formula.parts))
-    if isinstance(formula, Imply):
-        return Imply(substitute(formula.condition, binding), substitute(formula.consequence, binding))
-    inner = {k: v for k, v in binding.items() if k not in {v.name for v in formula.variables}}
-    return type(formula)(formula.variables, substitute(formula.body, inner))
 
 
 def bindings(variables: tuple[TypedName, ...], objects: ObjectsByType) -> list[dict[str, str]]:

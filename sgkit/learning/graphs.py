@@ -49,6 +49,7 @@ import numpy as np
 
 from ..pddl.model import (And, Atom, Domain, Exists, Forall, Formula, Problem, TypedName,
                           is_variable)
+from ..pddl.walk import walk
 
 if TYPE_CHECKING:
     import torch
@@ -164,24 +165,16 @@ class ObjectGraph:
 def goal_atoms(formula: Formula, variables: frozenset[str] = frozenset()) -> list[Atom]:
     """The atoms a goal asks to be true (in conjunctions and quantifier bodies) whose
     arguments are objects or the given ``variables``."""
-    if isinstance(formula, Atom):
-        drawn = formula.predicate != "=" and all(not is_variable(a) or a in variables
-                                                  for a in formula.args)
-        return [formula] if drawn else []
-    if isinstance(formula, And):
-        return [atom for part in formula.parts for atom in goal_atoms(part, variables)]
-    if isinstance(formula, (Exists, Forall)):
-        return goal_atoms(formula.body, variables)
-    return []                                        # negations, disjunctions: no facts to draw
+    # Negations and disjunctions are not entered: they ask for no fact to draw.
+    return [atom for atom in walk(formula, into=(And, Exists, Forall))
+            if isinstance(atom, Atom) and atom.predicate != "="
+            and all(not is_variable(a) or a in variables for a in atom.args)]
 
 
 def goal_variables(formula: Formula) -> list[TypedName]:
     """The existentially quantified variables of a goal, outside negations, in order."""
-    if isinstance(formula, Exists):
-        return list(formula.variables) + goal_variables(formula.body)
-    if isinstance(formula, And):
-        return [v for part in formula.parts for v in goal_variables(part)]
-    return []
+    return [v for part in walk(formula, into=(And, Exists)) if isinstance(part, Exists)
+            for v in part.variables]
 
 
 def object_graph(domain: Domain, problem: Problem, spatial: bool = False,

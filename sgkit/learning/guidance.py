@@ -29,7 +29,7 @@ from collections.abc import Callable, Iterable
 import networkx as nx
 
 from ..pddl import Domain, Problem
-from ..pddl.model import And, Exists, Forall, Formula, Imply, Not, Or, goal_objects
+from ..pddl.walk import goal_objects, quantified_types
 from ..scenegraph.prune import relevant_objects
 from .inference import load_scorer
 
@@ -44,23 +44,10 @@ def random_scorer(seed: int = 0) -> Scorer:
     return scores
 
 
-def _quantified_types(formula: Formula) -> set[str]:
-    """The types of the variables that the formula's quantifiers introduce."""
-    if isinstance(formula, (Exists, Forall)):
-        return {t for v in formula.variables for t in v.types} | _quantified_types(formula.body)
-    if isinstance(formula, (And, Or)):
-        return set().union(*(_quantified_types(p) for p in formula.parts))
-    if isinstance(formula, Not):
-        return _quantified_types(formula.formula)
-    if isinstance(formula, Imply):
-        return _quantified_types(formula.condition) | _quantified_types(formula.consequence)
-    return set()
-
-
 def goal_anchors(domain: Domain, problem: Problem) -> set[str]:
     """The objects a goal is about: those it names, and, for a goal such as SGPlan's
     ``(exists (?o - apple ...) ...)``, every object of a quantified variable's type."""
-    wanted = _quantified_types(problem.goal)
+    wanted = quantified_types(problem.goal)
     supertypes = domain.supertypes()
     typed = {o.name for o in problem.objects
              if any(wanted.intersection(supertypes.get(t, (t,))) for t in o.types)}

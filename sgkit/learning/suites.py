@@ -38,8 +38,8 @@ from pathlib import Path
 
 from ..domains import taskography
 from ..domains.blocks import blocks_domain, generate
-from ..domains.pddlgym import PDDLGYM_DIR, load, problem_files
-from ..pddl import Domain, Problem, write_domain, write_problem
+from ..domains.pddlgym import PDDLGYM_DIR, problem_files
+from ..pddl import Domain, Problem, load, write_domain, write_problem
 
 
 @dataclass(frozen=True)

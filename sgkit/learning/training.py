@@ -415,7 +415,7 @@ def _train_parser() -> argparse.ArgumentParser:
 
 def train_command(argv: list[str]) -> int:
     """``sgkit train``: label the problems, train, write the checkpoint. Exit code 0 or 2."""
-    from ..domains.pddlgym import load
+    from ..pddl import load
     from ..errors import PDDLError
 
     try:

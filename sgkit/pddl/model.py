@@ -258,14 +258,6 @@ class Problem:
         )
 
 
-def goal_objects(formula: Formula) -> set[str]:
-    """The objects (not variables) a formula names."""
-    if isinstance(formula, Atom):
-        return {a for a in formula.args if not is_variable(a)}
-    if isinstance(formula, Not):
-        return goal_objects(formula.formula)
-    if isinstance(formula, (And, Or)):
-        return set().union(*(goal_objects(p) for p in formula.parts)) if formula.parts else set()
-    if isinstance(formula, Imply):
-        return goal_objects(formula.condition) | goal_objects(formula.consequence)
-    return goal_objects(formula.body)
+# The walker reads these classes, so it is imported after them; ``restrict`` needs it, and
+# ``goal_objects`` stays importable from here, where it was first written.
+from .walk import goal_objects  # noqa: E402

@@ -33,6 +33,7 @@ from .model import (ROOT_TYPE, TRUE, Action, And, AndEffect, Atom, DerivedRule, 
                     Effect, Exists,
                     Forall, ForallEffect, Formula, Function, Imply, Increase, Literal, Not,
                     Or, Predicate, Problem, TypedName, When, is_variable)
+from .walk import walk
 
 SUPPORTED_REQUIREMENTS = {
     ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
@@ -428,17 +429,9 @@ class Parser:
     def no_derived_effects(self, actions: list[Action], derived: set[str],
                            sections: list[SList]) -> None:
         """Actions may not change a derived predicate: its value comes from its rules."""
-        def changed(effect: Effect) -> set[str]:
-            if isinstance(effect, Literal):
-                return {effect.atom.predicate}
-            if isinstance(effect, AndEffect):
-                return set().union(*(changed(p) for p in effect.parts))
-            if isinstance(effect, (When, ForallEffect)):
-                return changed(effect.effect)
-            return set()
-
         for action, section in zip(actions, (s for s in sections if s[0] == ":action")):
-            clash = changed(action.effect) & derived
+            clash = {n.atom.predicate for n in walk(action.effect)
+                     if isinstance(n, Literal)} & derived
             if clash:
                 raise self.error(f"action '{action.name}' changes the derived predicate "
                                  f"'{min(clash)}'", section)
@@ -623,18 +616,7 @@ def undeclared_constants(domain: Domain) -> set[str]:
     Fast Downward resolves such names at problem time; sgkit does the same, so each problem
     of such a domain must declare them as objects (the parser checks it).
     """
-    found: set[str] = set()
-
-    def visit(node: object) -> None:
-        if isinstance(node, Atom):
-            found.update(a for a in node.args if not is_variable(a))
-        elif isinstance(node, (tuple, list)):
-            for item in node:
-                visit(item)
-        elif hasattr(node, "__dataclass_fields__") and not isinstance(node, TypedName):
-            for name in node.__dataclass_fields__:
-                visit(getattr(node, name))
-
-    visit([(a.precondition, a.effect) for a in domain.actions]
-          + [rule.body for rule in domain.derived])
+    trees = [a.precondition for a in domain.actions] + [a.effect for a in domain.actions]
+    found = {arg for tree in trees + [rule.body for rule in domain.derived]
+             for n in walk(tree) if isinstance(n, Atom) for arg in n.args if not is_variable(arg)}
     return found - {c.name for c in domain.constants}

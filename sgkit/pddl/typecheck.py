@@ -20,9 +20,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from ..errors import PDDLError
-from .model import (ROOT_TYPE, And, AndEffect, Atom, Domain, Effect, Exists, Forall,
-                    ForallEffect, Formula, Imply, Increase, Literal, Not, Or, Problem,
-                    TypedName, When)
+from .model import ROOT_TYPE, Atom, Domain, Problem, TypedName
+from .walk import scoped_atoms
 
 Types = tuple[str, ...]
 
@@ -55,14 +54,14 @@ def atoms(domain: Domain, problem: Problem | None) -> Iterator[tuple[Atom, dict[
     """Every atom to check, with the types of the variables in scope where it stands."""
     for action in domain.actions:
         scope = _typed(action.parameters)
-        yield from _formula_atoms(action.precondition, scope)
-        yield from _effect_atoms(action.effect, scope)
+        yield from scoped_atoms(action.precondition, scope)
+        yield from scoped_atoms(action.effect, scope)
     if problem is not None:
         for atom in problem.init:
             yield atom, {}
         for function, _ in problem.numeric_init:
             yield function, {}
-        yield from _formula_atoms(problem.goal, {})
+        yield from scoped_atoms(problem.goal)
 
 
 def fits(types: Types, expected: Types, supertypes: dict[str, Types]) -> bool:
@@ -84,34 +83,3 @@ def _name(types: Types) -> str:
 def _typed(variables: tuple[TypedName, ...]) -> dict[str, Types]:
     return {v.name: v.types for v in variables}
 
-
-def _formula_atoms(formula: Formula, scope: dict[str, Types]
-                   ) -> Iterator[tuple[Atom, dict[str, Types]]]:
-    if isinstance(formula, Atom):
-        yield formula, scope
-    elif isinstance(formula, Not):
-        yield from _formula_atoms(formula.formula, scope)
-    elif isinstance(formula, (And, Or)):
-        for part in formula.parts:
-            yield from _formula_atoms(part, scope)
-    elif isinstance(formula, Imply):
-        yield from _formula_atoms(formula.condition, scope)
-        yield from _formula_atoms(formula.consequence, scope)
-    elif isinstance(formula, (Exists, Forall)):
-        yield from _formula_atoms(formula.body, {**scope, **_typed(formula.variables)})
-
-
-def _effect_atoms(effect: Effect, scope: dict[str, Types]
-                  ) -> Iterator[tuple[Atom, dict[str, Types]]]:
-    if isinstance(effect, Literal):
-        yield effect.atom, scope
-    elif isinstance(effect, AndEffect):
-        for part in effect.parts:
-            yield from _effect_atoms(part, scope)
-    elif isinstance(effect, When):
-        yield from _formula_atoms(effect.condition, scope)
-        yield from _effect_atoms(effect.effect, scope)
-    elif isinstance(effect, ForallEffect):
-        yield from _effect_atoms(effect.effect, {**scope, **_typed(effect.variables)})
-    elif isinstance(effect, Increase) and isinstance(effect.amount, Atom):
-        yield effect.amount, scope

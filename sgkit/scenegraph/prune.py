@@ -44,9 +44,9 @@ from pathlib import Path
 
 from ..errors import PDDLError
 from ..pddl import load_domain, load_problem, write_problem
-from ..pddl.model import (And, AndEffect, Atom, Domain, Effect, Exists, Forall, ForallEffect,
-                          Formula, Imply, Literal, Not, Or, Problem, When,
-                          goal_objects, is_variable)
+from ..grounding.normalize import flatten_effect
+from ..pddl.model import Atom, Domain, Formula, Problem, is_variable
+from ..pddl.walk import goal_objects, quantified_types, signed_atoms
 
 
 @dataclass(frozen=True)
@@ -123,7 +123,7 @@ def relevant_objects(problem: Problem, domain: Domain) -> set[str]:
     in_scene = scene_nodes(parents)
     kinds = _kinds(problem, domain)
     agents = {name for name, types in kinds.items() if h.agent_type in types}
-    quantified = _quantified_types(problem.goal) - {h.place_type}
+    quantified = quantified_types(problem.goal) - {h.place_type}
     seeds = (agents | goal_objects(problem.goal) | tools(problem, domain)
              | {name for name, types in kinds.items() if types & quantified})
     keep = reachable(seeds, needs)
@@ -140,19 +140,6 @@ def _kinds(problem: Problem, domain: Domain) -> dict[str, set[str]]:
             for o in problem.objects + domain.constants}
 
 
-def _quantified_types(formula: Formula) -> set[str]:
-    """The types of the variables the goal's quantifiers introduce."""
-    if isinstance(formula, (Exists, Forall)):
-        return {t for v in formula.variables for t in v.types} | _quantified_types(formula.body)
-    if isinstance(formula, (And, Or)):
-        return set().union(*(_quantified_types(p) for p in formula.parts)) if formula.parts else set()
-    if isinstance(formula, Not):
-        return _quantified_types(formula.formula)
-    if isinstance(formula, Imply):
-        return _quantified_types(formula.condition) | _quantified_types(formula.consequence)
-    return set()
-
-
 def tools(problem: Problem, domain: Domain) -> set[str]:
     """Objects that the goal's relevant actions require by a class constant.
 
@@ -162,9 +149,9 @@ def tools(problem: Problem, domain: Domain) -> set[str]:
     ``(receptacletype ?r microwavetype)``, on a static predicate and naming a constant,
     picks out the objects that make it true in the initial state: the microwaves.
     """
-    changed = {atom.predicate for action in domain.actions
-               for atom, _, _ in _effect_literals(action.effect)}
-    relevant = {(a.predicate, positive) for a, positive in _literals(problem.goal)}
+    effects = {action.name: flatten_effect(action.effect)[0] for action in domain.actions}
+    changed = {e.literal.atom.predicate for flat in effects.values() for e in flat}
+    relevant = {(atom.predicate, positive) for atom, positive in _literals(problem.goal)}
     needed: list[Atom] = []
     chosen: set[str] = set()
     grew = True
@@ -172,13 +159,12 @@ def tools(problem: Problem, domain: Domain) -> set[str]:
         grew = False
         for action in domain.actions:
             if action.name in chosen or not any(
-                    (atom.predicate, adds) in relevant
-                    for atom, adds, _ in _effect_literals(action.effect)):
+                    (e.literal.atom.predicate, not e.literal.negated) in relevant
+                    for e in effects[action.name]):
                 continue
             chosen.add(action.name)
             grew = True
-            conditions = [action.precondition] + [c for _, _, c in _effect_literals(action.effect)
-                                                  if c is not None]
+            conditions = [action.precondition] + [e.condition for e in effects[action.name]]
             for condition in conditions:
                 for atom, positive in _literals(condition):
                     relevant.add((atom.predicate, positive))
@@ -196,35 +182,10 @@ def tools(problem: Problem, domain: Domain) -> set[str]:
     return found
 
 
-def _literals(formula: Formula, positive: bool = True) -> Iterator[tuple[Atom, bool]]:
-    """Every atom of a formula with the polarity it must have for the formula to hold."""
-    if isinstance(formula, Atom):
-        if formula.predicate != "=":
-            yield formula, positive
-    elif isinstance(formula, Not):
-        yield from _literals(formula.formula, not positive)
-    elif isinstance(formula, (And, Or)):
-        for part in formula.parts:
-            yield from _literals(part, positive)
-    elif isinstance(formula, Imply):
-        yield from _literals(formula.condition, not positive)
-        yield from _literals(formula.consequence, positive)
-    else:
-        yield from _literals(formula.body, positive)
-
-
-def _effect_literals(effect: Effect, condition: Formula | None = None
-                     ) -> Iterator[tuple[Atom, bool, Formula | None]]:
-    """Every (atom, added?, condition of the ``when`` it is under) of an effect."""
-    if isinstance(effect, Literal):
-        yield effect.atom, not effect.negated, condition
-    elif isinstance(effect, When):
-        yield from _effect_literals(effect.effect, effect.condition)
-    elif isinstance(effect, ForallEffect):
-        yield from _effect_literals(effect.effect, condition)
-    elif isinstance(effect, AndEffect):
-        for part in effect.parts:
-            yield from _effect_literals(part, condition)
+def _literals(formula: Formula) -> Iterator[tuple[Atom, bool]]:
+    """Every atom of a formula but equalities, with the polarity it must have."""
+    return ((atom, positive) for atom, positive in signed_atoms(formula)
+            if atom.predicate != "=")
 
 
 # --- rule 2: ancestors -----------------------------------------------------------------------

@@ -27,6 +27,7 @@ from ..errors import PDDLError
 from ..pddl.model import (ROOT_TYPE, And, AndEffect, Atom, DerivedRule, Domain, Effect, Exists,
                           Forall, ForallEffect, Formula, Imply, Increase, Literal, Not, Or,
                           Problem, TypedName, When)
+from ..pddl.walk import signed_atoms, walk
 
 State = frozenset[Atom]
 Binding = dict[str, str]
@@ -109,23 +110,6 @@ def holds(formula: Formula, state: State, binding: Binding, world: World) -> boo
     raise TypeError(f"not a formula: {formula!r}")
 
 
-def _uses(formula: Formula, positive: bool = True) -> Iterator[tuple[str, bool]]:
-    """Each predicate the formula mentions, with whether it occurs under no negation."""
-    match formula:
-        case Atom(predicate):
-            yield predicate, positive
-        case Not(inner):
-            yield from _uses(inner, not positive)
-        case And(parts) | Or(parts):
-            for part in parts:
-                yield from _uses(part, positive)
-        case Imply(condition, consequence):
-            yield from _uses(condition, not positive)
-            yield from _uses(consequence, positive)
-        case Exists(_, body) | Forall(_, body):
-            yield from _uses(body, positive)
-
-
 def strata(domain: Domain) -> list[list[DerivedRule]]:
     """The derived rules grouped so that a rule only negates predicates of earlier groups.
 
@@ -139,9 +123,9 @@ def strata(domain: Domain) -> list[list[DerivedRule]]:
     for _ in range(len(names) + 1):
         changed = False
         for rule in domain.derived:
-            for predicate, positive in _uses(rule.body):
-                if predicate in names:
-                    need = level[predicate] + (0 if positive else 1)
+            for atom, positive in signed_atoms(rule.body):
+                if atom.predicate in names:
+                    need = level[atom.predicate] + (0 if positive else 1)
                     if need > level[rule.name]:
                         level[rule.name], changed = need, True
         if not changed:
@@ -163,7 +147,8 @@ def derive(state: State, domain: Domain, world: World,
     current = frozenset(atom for atom in state if atom.predicate not in names)
     for rules in layers if layers is not None else strata(domain):
         heads = {rule.name for rule in rules}
-        recursive = any(p in heads for rule in rules for p, _ in _uses(rule.body))
+        recursive = any(atom.predicate in heads for rule in rules
+                        for atom, _ in signed_atoms(rule.body))
         while True:
             new = {ground(rule.head, b) for rule in rules
                    for b in world.bindings(rule.parameters, {})
@@ -213,29 +198,6 @@ def collect(effect: Effect, state: State, binding: Binding, world: World,
             raise TypeError(f"not an effect: {effect!r}")
 
 
-def substitute(formula: Formula, binding: Binding) -> Formula:
-    """The formula with bound variables replaced, for messages such as "(clear b2) is false".
-
-    A quantifier's own variables shadow the binding inside its body.
-    """
-    match formula:
-        case Atom():
-            return ground(formula, binding)
-        case Not(inner):
-            return Not(substitute(inner, binding))
-        case And(parts) | Or(parts):
-            return type(formula)(tuple(substitute(part, binding) for part in parts))
-        case Imply(condition, consequence):
-            return Imply(substitute(condition, binding), substitute(consequence, binding))
-        case Exists(variables, body) | Forall(variables, body):
-            shadowed = {variable.name for variable in variables}
-            inner = {name: obj for name, obj in binding.items() if name not in shadowed}
-            return type(formula)(variables, substitute(body, inner))
-    raise TypeError(f"not a formula: {formula!r}")
-
-
 def conjuncts(formula: Formula) -> list[Formula]:
     """The parts of a conjunction, nested ``and`` flattened; any other formula is one part."""
-    if isinstance(formula, And):
-        return [c for part in formula.parts for c in conjuncts(part)]
-    return [formula]
+    return [part for part in walk(formula, into=(And,)) if not isinstance(part, And)]

@@ -24,11 +24,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..pddl.model import Action, Domain, Formula, Problem
+from ..pddl.walk import substitute
 from ..pddl.writer import formula as formula_text
 from .plans import read_step, step_text
 from .safety import SafetyConstraint
 from .semantics import (Binding, Changes, State, UndefinedValue, World, collect, conjuncts,
-                        derive, holds, strata, substitute)
+                        derive, holds, strata)
 
 
 class StepError(Exception):

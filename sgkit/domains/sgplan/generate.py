@@ -39,12 +39,14 @@ from pathlib import Path
 from typing import Callable, Iterable, Iterator, TypeVar
 
 from ...errors import PDDLError
+from ...grounding import ground
+from ...planner import solve_task
 from ...pddl import Domain, Problem, typecheck, write_problem
-from ...pddl.model import (And, Exists, Forall, Formula, Imply, Not, Or, TypedName,
-                           goal_objects)
+from ...pddl.walk import goal_objects, quantified_variables
 from ...scenegraph import SceneGraph, room_type_of
 from ...scenegraph.catalog import SCENES_DIR
 from ...scenegraph.pddl import scene_problem
+from ...validate import validate_plan
 from ...validate.semantics import World, holds
 from .domain import domain_text, sgplan_domain
 from .scenes import instantiate
@@ -180,23 +182,10 @@ def well_posed(domain: Domain, problem: Problem) -> list[str]:
     issues = [f"the goal names {name}, which the problem does not declare"
               for name in sorted(goal_objects(problem.goal)) if name not in world.types]
     issues += [f"the problem has no object of type {v.types[0]} for {v.name}"
-               for v in _quantified(problem.goal) if not world.objects_of(v.types)]
+               for v in quantified_variables(problem.goal) if not world.objects_of(v.types)]
     if not issues and holds(problem.goal, frozenset(problem.init), {}, world):
         issues.append("the goal is already true in the initial state")
     return issues
-
-
-def _quantified(formula: Formula) -> list[TypedName]:
-    """The variables the formula's quantifiers introduce."""
-    if isinstance(formula, (Exists, Forall)):
-        return list(formula.variables) + _quantified(formula.body)
-    if isinstance(formula, (And, Or)):
-        return [v for part in formula.parts for v in _quantified(part)]
-    if isinstance(formula, Not):
-        return _quantified(formula.formula)
-    if isinstance(formula, Imply):
-        return _quantified(formula.condition) + _quantified(formula.consequence)
-    return []
 
 
 # --- files ---------------------------------------------------------------------------------
@@ -301,10 +290,6 @@ def plan_check(task_id: str, task_type: str, domain: Domain, problem: Problem,
                issues: list[str], timeout: float | None) -> TaskCheck:
     """Ground, plan with sgkit's default planner and validate: ``issues`` grows by what
     went wrong. Shared by every task set built on scene graphs (SGPlan's, the houses')."""
-    from ...grounding import ground
-    from ...planner import solve_task
-    from ...validate import validate_plan
-
     start = time.perf_counter()
     task = ground(domain, problem)
     ground_time = time.perf_counter() - start
