@@ -20,6 +20,7 @@ import pytest
 from sgkit.domains import blocks
 from sgkit.domains.pddlgym import problem_files
 from sgkit.grounding import ConditionalEffect, Operator, Task, ground
+from sgkit.heuristics import make_heuristic
 from sgkit.pddl import load, parse_domain, parse_problem
 from sgkit.search import Budget, RegressionResult, regress, regression_plan, search
 from sgkit.search.regression import FactCosts, Mutexes
@@ -209,6 +210,33 @@ def solvable(pddlgym_dir):
 
 SOLVABLE = ([f"blocks-{n}-{seed}" for n in (5, 6, 8) for seed in (0, 1)]
             + ["gripper-0", "gripper-1", "hanoi-0", "hanoi-1", "ferry-0", "courier"])
+
+
+def fixed_point_costs(task: Task, kind: str) -> list[float]:
+    """Each fact's relaxed cost from the initial state, by plain rounds of relaxation
+    until nothing improves: the cost equations, solved the slowest, plainest way."""
+    cost = [0.0 if fact in task.init else inf for fact in range(len(task.facts))]
+    actions = [(op.pre, op.add, op.cost) for op in task.operators]
+    actions += [(op.pre | e.pre, e.add, op.cost) for op in task.operators for e in op.conditional]
+    improved = True
+    while improved:
+        improved = False
+        for pre, add, action_cost in actions:
+            values = [cost[fact] for fact in pre]
+            value = action_cost + (sum(values) if kind == "add" else max(values, default=0.0))
+            for fact in add:
+                if value < cost[fact]:
+                    cost[fact], improved = value, True
+    return cost
+
+
+@pytest.mark.parametrize("name", SOLVABLE)
+@pytest.mark.parametrize("kind", ["add", "max"])
+def test_fact_costs_are_the_heuristics_packages_h_add_and_h_max(solvable, name, kind):
+    task = solvable[name][2]
+    costs = FactCosts(task, kind)
+    assert costs.cost == fixed_point_costs(task, kind)
+    assert costs(task.goal) == make_heuristic(kind, task)(task.init)
 
 
 def check_trajectory(task: Task, result: RegressionResult) -> None:

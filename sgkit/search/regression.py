@@ -32,8 +32,8 @@ HSPr (Bonet & Geffner 2001) made regression fast with one observation: its heuri
 needs the cost of reaching each fact *from the initial state*, and the initial state never
 changes during a backward search, so those costs can be computed once, before search, and
 a partial state's estimate is then just a sum (h_add) or a maximum (h_max) of looked-up
-numbers (thesis 2.3: "6-7 times faster node expansion"). :class:`FactCosts` computes that
-table with a Dijkstra-like sweep over facts (Knuth's generalisation to AND-OR graphs).
+numbers (thesis 2.3: "6-7 times faster node expansion"). :class:`FactCosts` takes that
+table from the cost equations h_add and h_max solve (:mod:`sgkit.heuristics.relaxation`).
 The price, as thesis 2.3 notes, is *spurious* partial states: backward search happily
 builds conditions no reachable state satisfies (holding two blocks at once), which forward
 search never meets. Their estimates look cheap, so without a filter the search drowns in
@@ -53,8 +53,11 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
+import numpy as np
+
 from ..grounding.mutexes import mutex_groups
 from ..grounding.task import ConditionalEffect, Operator, Task
+from ..heuristics.relaxation import RelaxedTask
 from .common import SearchStats
 from .result import Budget, PlanResult
 
@@ -154,58 +157,20 @@ class FactCosts:
     """HSPr's heuristic: each fact's relaxed cost from the initial state, computed once.
 
     ``kind="add"`` sums the costs of an operator's preconditions (h_add: informative, not
-    admissible); ``kind="max"`` takes their maximum (h_max: admissible, weaker). Relaxation
-    ignores deletes and negative preconditions; a conditional effect counts as a separate
-    action needing the operator's preconditions and its condition, as in
-    :mod:`sgkit.heuristics.relaxation`. ``h(facts)`` estimates a partial state (inf:
-    unreachable).
+    admissible); ``kind="max"`` takes their maximum (h_max: admissible, weaker). The costs
+    are the heuristics package's, solved once from the initial state
+    (:meth:`sgkit.heuristics.relaxation.RelaxedTask.fact_costs`, what h_add and h_max
+    solve in every state of a forward search); only the way a partial state is scored
+    differs. ``h(facts)`` estimates a partial state (inf: unreachable).
     """
 
     def __init__(self, task: Task, kind: str = "add") -> None:
         if kind not in ("add", "max"):
             raise ValueError(f"unknown fact cost '{kind}': choose 'add' or 'max'")
         self.additive = kind == "add"
-        self.cost = self._sweep(task)
-
-    def _sweep(self, task: Task) -> list[float]:
-        """Dijkstra over facts: a fact is settled in order of cost; an action fires once
-        its last precondition is settled, offering ``cost + combine(pre costs)``."""
-        actions = [(op.pre, op.add, op.cost) for op in task.operators]
-        actions += [(op.pre | effect.pre, effect.add, op.cost)
-                    for op in task.operators for effect in op.conditional if effect.add]
-        cost = [inf] * len(task.facts)
-        waiting = [len(pre) for pre, _, _ in actions]
-        users: dict[int, list[int]] = {}
-        for index, (pre, _, _) in enumerate(actions):
-            for fact in pre:
-                users.setdefault(fact, []).append(index)
-        queue = [(0.0, fact) for fact in sorted(task.init)]
-        for fact in task.init:
-            cost[fact] = 0.0
-        settled = set()
-
-        def fire(pre: frozenset[int], add: frozenset[int], action_cost: float) -> None:
-            pre_costs = [cost[fact] for fact in pre]
-            value = action_cost + (sum(pre_costs) if self.additive
-                                   else max(pre_costs, default=0.0))
-            for fact in add:
-                if value < cost[fact]:
-                    cost[fact] = value
-                    heappush(queue, (value, fact))
-
-        for action in actions:
-            if not action[0]:
-                fire(*action)
-        while queue:
-            _, fact = heappop(queue)
-            if fact in settled:
-                continue
-            settled.add(fact)
-            for index in users.get(fact, ()):
-                waiting[index] -= 1
-                if waiting[index] == 0:
-                    fire(*actions[index])
-        return cost
+        cost, _, _ = RelaxedTask(task).fact_costs(task.init,
+                                                  np.add if self.additive else np.maximum)
+        self.cost: list[float] = cost.tolist()
 
     def __call__(self, facts: frozenset[int]) -> float:
         if self.additive:
