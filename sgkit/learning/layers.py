@@ -43,7 +43,7 @@ from torch import nn
 from torch.nn import functional
 
 from .models import mean_incoming, softmax_incoming, sum_incoming
-from .training import one_torch_thread
+from .threads import one_torch_thread
 
 AGGREGATIONS = ("sum", "mean", "max")
 
@@ -179,6 +179,13 @@ class MessagePassingLayer(nn.Module):
     With ``how="sum"`` it is thesis 2.4.1b's first equation, ``H W_s^T + A H W_n^T``; its
     output grows with a node's degree, the bias :class:`GCNLayer` normalises away. With
     ``how="mean"`` it averages instead, as PLOI's aggregator does (:mod:`.models`).
+
+    Assignment 3 has a ``MessagePassingLayer`` too (its solution is in
+    ``course/source/assignment3_message_passing_and_ploi_loss/``), and it is a different
+    layer on purpose: one step of PLOI's network, edge update then node update over the
+    mean of incoming edges (the loop body of :meth:`.models.PLOIGNN.embed`), which students
+    write and the grader compares with PLOIGNN's weights. This one is the textbook layer
+    that notebook 06 starts from, on plain graphs without edge features.
     """
 
     def __init__(self, inputs: int, outputs: int, how: str = "sum") -> None:
@@ -286,6 +293,12 @@ class GATLayer(nn.Module):
     softmax, so attention could only look at the senders. With ``heads > 1`` each head has
     its own slice of ``W_a h`` and its own ``a``, and weighs its own slice of the messages
     ``W_n h_v`` (``outputs / heads`` numbers each).
+
+    Why a second GAT besides :class:`.models.GAT`: this is the textbook layer of Velickovic
+    et al. (thesis 2.4.1b), small enough to read in notebook 06 and stacked like the other
+    layers here, on plain graphs. :class:`.models.GAT` is the thesis's own network (3.2.2)
+    that sgkit trains and plans with: it reads object graphs with edge features, scores
+    attention with an MLP, and decodes relations as well as objects.
     """
 
     def __init__(self, inputs: int, outputs: int, heads: int = 1) -> None:
@@ -351,7 +364,7 @@ def train_node_classifier(model: nn.Module, features: torch.Tensor,
     This is semi-supervised node classification (Kipf and Welling): the loss sees only the
     labelled nodes, but message passing carries what they teach to the rest of the graph.
     (Seed torch before building the model to make a run reproducible.) It runs on one
-    torch thread (:func:`~.training.one_torch_thread`): on graphs this small, torch's
+    torch thread (:func:`~.threads.one_torch_thread`): on graphs this small, torch's
     default thread pool made it about 20x slower on a busy 2-core machine.
     """
     optimizer = torch.optim.Adam(model.parameters(), lr=lr)

@@ -105,6 +105,10 @@ class GAT(nn.Module):
     case; there the receiver's term is the same for all its arcs and cancels in the
     normalisation, so attention could only look at senders.) With several heads, each head
     weighs its own slice of the message vector.
+
+    It is not a stack of :class:`.layers.GATLayer`, the textbook layer notebook 06 teaches:
+    the thesis's network adds edge features and messages ``phi_u(v_s, e)``, an MLP for the
+    attention, and a decoder of relations, which a layer over plain graphs has no place for.
     """
 
     def __init__(self, node_features: int, edge_features: int, hidden: int = 32,
