@@ -67,7 +67,8 @@ from sgkit.learning.actions import ActionModel
 from sgkit.learning.graphs import goal_atoms
 from sgkit.learning.guidance import knn_scorer, random_scorer
 from sgkit.learning.suites import Suite, blocks_suite
-from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train
+from sgkit.learning.training import TrainConfig, TrainedModel, train
+from sgkit.paths import models_dir
 from sgkit.pddl import Domain, Problem
 from sgkit.pddl.model import goal_objects
 from sgkit.viz.plots import figure_20, save_figure
@@ -634,7 +635,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.quick and args.train and args.models is None:
         sys.exit(f"{NAME}: --quick --train would overwrite the shipped checkpoints with "
                  "5-epoch ones; give them a folder with --models DIR")
-    args.models = args.models or MODELS_DIR
+    args.models = args.models or models_dir()
     if args.out is None:        # a quick run must not overwrite the committed results
         args.out = ROOT / "benchmarks" / ("out/quick" if args.quick else "")
     for folder in (args.out / "figures", args.out / "results"):

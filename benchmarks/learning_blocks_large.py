@@ -84,7 +84,8 @@ from sgkit.learning.guidance import Scorer, label_scorer, random_scorer  # noqa:
 from sgkit.learning.labels import (THESIS_PROBLEM_SIZE, plan_objects,  # noqa: E402
                                    sufficient_objects, top_share_target)
 from sgkit.learning.suites import PLOI_SUITE, Suite, blocks_suite, ploi_suite  # noqa: E402
-from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.learning.training import TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.paths import models_dir  # noqa: E402
 from sgkit.pddl import Domain, Problem  # noqa: E402
 from sgkit.pddl.model import goal_objects  # noqa: E402
 from sgkit.viz.plots import figure_19, save_figure, table_7_times  # noqa: E402
@@ -617,7 +618,7 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                         help="runs of Tables 7 and 8, the median kept (default 3; --quick: 1)")
     parser.add_argument("--no-fd", dest="fd", action="store_false",
                         help="leave out Table 7's Fast Downward rows")
-    parser.add_argument("--models", type=Path, default=MODELS_DIR,
+    parser.add_argument("--models", type=Path, default=models_dir(),
                         help="where the checkpoints are read (and written by --train)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks",
                         help="folder for the .md, figures/ and results/")

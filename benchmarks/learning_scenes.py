@@ -61,7 +61,8 @@ from sgkit.domains.house.tasks import house_name, house_seed, shared_house, targ
 from sgkit.learning import experiments  # noqa: E402
 from sgkit.learning.guidance import knn_scorer, pruning_scorer, random_scorer  # noqa: E402
 from sgkit.learning.labels import plan_objects, pruned_plan_objects  # noqa: E402
-from sgkit.learning.training import MODELS_DIR, TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.learning.training import TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.paths import models_dir  # noqa: E402
 from sgkit.pddl import Domain, Problem  # noqa: E402
 from sgkit.viz.plots import save_figure  # noqa: E402
 
@@ -359,7 +360,7 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                         help="label the training tasks and (re)make both checkpoints first")
     parser.add_argument("--quick", action="store_true",
                         help="smoke test: 2 SGPlan tasks, 1 small house task, 10 s timeout")
-    parser.add_argument("--models", type=Path, default=MODELS_DIR,
+    parser.add_argument("--models", type=Path, default=models_dir(),
                         help="folder of the checkpoints (read, or written by --train)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks",
                         help="folder for the .md, figures/ and results/")

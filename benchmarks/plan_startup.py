@@ -34,7 +34,7 @@ from sgkit.bench.runner import load_average, machine
 from sgkit.domains import taskography
 from sgkit.learning.inference import load_scorer
 from sgkit.learning.suites import blocks_suite, write_suite
-from sgkit.learning.training import MODELS_DIR
+from sgkit.paths import models_dir
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "benchmarks" / "plan_startup.md"
@@ -69,7 +69,7 @@ def process_rows(folder: Path, repeats: int) -> list[str]:
     for label, domain, problem, model in cases:
         guidance = "gat" if model.startswith("gat") else "gnn"
         command = [sys.executable, "-c", PLAN, "plan", str(domain), str(problem),
-                   "--guidance", guidance, "--model", str(MODELS_DIR / f"{model}.pt"),
+                   "--guidance", guidance, "--model", str(models_dir() / f"{model}.pt"),
                    "--json"]
         runs = [timed(command) for _ in range(repeats)]
         torch = runs[-1][2].splitlines()[-1]
@@ -89,7 +89,8 @@ def row(label: str, runs: list[tuple[float, float, str]], torch: str) -> str:
 def scoring_rows(folder: Path) -> list[str]:
     """The numpy scorer's time on the first train problem of every Taskography domain."""
     from sgkit.learning.graphs import Vocabulary
-    from sgkit.learning.training import TrainConfig, TrainedModel, _network, reproducible
+    from sgkit.learning.threads import reproducible
+    from sgkit.learning.training import TrainConfig, TrainedModel, _network
 
     rows = []
     for name in taskography.DOMAINS:

@@ -39,7 +39,8 @@ from sgkit.bench.cli import bench_report_command, bench_run_command
 from sgkit.domains.taskography import DOMAINS
 from sgkit.learning.labels import examples
 from sgkit.learning.suites import taskography_suite
-from sgkit.learning.training import MODELS_DIR, TrainConfig, train
+from sgkit.learning.training import TrainConfig, train
+from sgkit.paths import models_dir
 
 ROOT = Path(__file__).resolve().parent.parent
 PLANNERS = ("classic", "fd-lama-first", "ploi-agenda", "ploi-hierarchical")
@@ -57,7 +58,7 @@ def train_domain(name: str) -> dict:
                         agenda=True, timeout=60)
     labelled_at = time.perf_counter()
     model = train(labelled, CONFIG)
-    path = MODELS_DIR / f"ploi-{name}.pt"
+    path = models_dir() / f"ploi-{name}.pt"
     model.save(path)
     return {"domain": name, "checkpoint": path.name, "problems": len(labelled),
             "positives": sum(len(p) for _, _, p in labelled) / len(labelled),

@@ -1,4 +1,4 @@
-"""Re-save sgkit checkpoints with the digest of their weights (sgkit.learning.training).
+"""Re-save sgkit checkpoints with the digest of their weights (sgkit.learning.checkpoints).
 
     python scripts/resave_checkpoints.py                   # every data/models/*.pt
     python scripts/resave_checkpoints.py data/models/x.pt  # just these
@@ -18,8 +18,10 @@ import tempfile
 from pathlib import Path
 
 from sgkit.learning.actions import ACTION_FORMAT, ActionModel
-from sgkit.learning.training import (CHECKPOINT_FORMAT, MODELS_DIR, TrainedModel,
-                                     unpickle_checkpoint, write_checkpoint)
+from sgkit.learning.checkpoints import unpickle_checkpoint, write_checkpoint
+from sgkit.learning.inference import CHECKPOINT_FORMAT
+from sgkit.learning.training import TrainedModel
+from sgkit.paths import models_dir
 
 READERS = {CHECKPOINT_FORMAT: TrainedModel, ACTION_FORMAT: ActionModel}
 
@@ -44,9 +46,9 @@ def resave(path: Path) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("paths", nargs="*", type=Path,
-                        help=f"checkpoints (default: every {MODELS_DIR}/*.pt)")
+                        help=f"checkpoints (default: every {models_dir()}/*.pt)")
     args = parser.parse_args(argv)
-    for path in args.paths or sorted(MODELS_DIR.glob("*.pt")):
+    for path in args.paths or sorted(models_dir().glob("*.pt")):
         try:
             print(resave(path))
         except ValueError as error:

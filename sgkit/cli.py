@@ -10,12 +10,15 @@ No Python traceback reaches the user.
 from __future__ import annotations
 
 import argparse
+import glob
 import json
 import os
+import re
 import resource
 import sys
 import time
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Callable, Iterator, Sequence
 
 from .errors import GroundingLimit, PDDLError
@@ -314,17 +317,115 @@ def blocks_generate_command(args: argparse.Namespace) -> int:
 
 
 def prune_command(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from .scenegraph.prune import prune_command as prune
 
     return prune(Path(args.domain), Path(args.problem), args.out)
 
 
-def train_command(args: argparse.Namespace) -> int:
-    from .learning.training import train_command as train
+# --- sgkit train ----------------------------------------------------------------------------
 
+LABELS = ("plan", "sufficient", "regression", "pruned-plan")   # labels.LABELERS keys
+
+
+def problem_paths(spec: str, domain_file: str | Path) -> list[Path]:
+    """A folder's or a glob's problem files in numeric order (problem2 before problem10),
+    leaving out the domain file."""
+    from .domains.pddlgym import problem_files
+
+    def natural(path: Path) -> list:
+        return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", str(path))]
+
+    folder = Path(spec)
+    paths = problem_files(folder) if folder.is_dir() else sorted(map(Path, glob.glob(spec)),
+                                                                 key=natural)
+    domain = Path(domain_file).resolve()
+    return [p for p in paths if p.resolve() != domain and p.name != "domain.pddl"]
+
+
+def train_parser() -> argparse.ArgumentParser:
+    """``sgkit train``'s own parser (torch is imported for its defaults, so only when the
+    command runs)."""
+    from .learning.models import MODELS
+    from .learning.scorer import TrainConfig
+
+    parser = Parser(
+        prog="sgkit train", description="Train an object scorer (PLOI's GNN or the GAT).")
+    parser.add_argument("--domain", required=True, help="domain PDDL file")
+    parser.add_argument("--problems", required=True, help="folder of problem files, or a glob")
+    parser.add_argument("--labels", default="plan", choices=LABELS)
+    parser.add_argument("--model", default=TrainConfig.model, choices=sorted(MODELS))
+    parser.add_argument("--spatial", action="store_true", help="pile/height attributes (Blocks)")
+    parser.add_argument("--epochs", type=positive_int, default=TrainConfig.epochs)
+    parser.add_argument("--seed", type=int, default=TrainConfig.seed)
+    parser.add_argument("--out", required=True, type=output_file, help="checkpoint file to write")
+    return parser
+
+
+def train_command(args: argparse.Namespace) -> int:
+    """``sgkit train``: label the problems, train, write the checkpoint. Exit code 0 or 2."""
     return train(args.arguments)
+
+
+def train(argv: list[str]) -> int:
+    """``sgkit train`` on its own arguments (see :func:`train_command`)."""
+    try:
+        args = train_parser().parse_args(argv)
+    except SystemExit as stop:                        # argparse already printed why
+        return EXIT_OK if stop.code == 0 else EXIT_BAD_INPUT
+    try:
+        model, examples, label_time, train_time = _train(args)
+    except (PDDLError, ValueError) as error:
+        print(f"sgkit: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as error:
+        print(f"sgkit: {os_error_line(error)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    config = model.config
+    best = min(model.history, key=lambda h: h["val_loss"] if h["val_loss"] is not None
+               else h["train_loss"])
+    stopped = (f", stopped early: no better loss in {config.patience} epochs"
+               if len(model.history) < config.epochs else "")
+    print(f"labelled {examples} problems in {label_time:.1f} s; trained {args.model} for "
+          f"{len(model.history)} of {config.epochs} epochs in {train_time:.1f} s "
+          f"(best epoch {best['epoch']}{stopped}); wrote {args.out}")
+    return EXIT_OK
+
+
+def _train(args: argparse.Namespace):
+    """Label, train and save: (the model, how many problems, labelling and training time)."""
+    from .learning.scorer import TrainConfig
+    from .learning.training import train as fit_scorer
+    from .pddl import load
+    from .progress import progress as progress_bar
+
+    labeler = _labeler(args.labels)
+    paths = problem_paths(args.problems, args.domain)
+    if not paths:
+        raise ValueError(f"no problem files match {args.problems}")
+    start = time.perf_counter()
+    examples = []
+    for path in progress_bar(paths, desc=f"{args.labels} labels", unit="problem"):
+        domain, problem = load(args.domain, path)
+        examples.append((domain, problem, set(labeler(domain, problem))))
+    label_time = time.perf_counter() - start
+    config = TrainConfig(model=args.model, spatial=args.spatial, epochs=args.epochs,
+                         seed=args.seed)
+    start = time.perf_counter()
+    model = fit_scorer(examples, config)
+    model.save(args.out)
+    return model, len(examples), label_time, time.perf_counter() - start
+
+
+def _labeler(name: str):
+    """The labeller ``name`` of sgkit.learning.labels, imported only when needed."""
+    try:
+        from .learning.labels import LABELERS
+    except ImportError as error:
+        raise ValueError(f"--labels {name} needs sgkit.learning.labels, which could not be "
+                         f"imported ({error})") from None
+    if name not in LABELERS:
+        raise ValueError(f"sgkit.learning.labels has no '{name}' labeller")
+    return LABELERS[name]
 
 
 def bench_command(args: argparse.Namespace) -> int:

@@ -385,7 +385,7 @@ def test_the_guard_restores_every_function():
 
 def test_learning_checkers_refuse_sgkits_own_layer_and_loss():
     from sgkit.learning.models import mean_incoming
-    from sgkit.learning.training import weighted_bce
+    from sgkit.learning.loss import weighted_bce
 
     class Shortcut(layer_answer()):
         def forward(self, v, e, senders, receivers):

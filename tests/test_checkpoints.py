@@ -15,13 +15,15 @@ import torch
 
 from sgkit.cli import main
 from sgkit.learning.actions import ActionModel
-from sgkit.learning.training import (MODELS_DIR, TrainedModel, shipped_model,
-                                     unpickle_checkpoint, weights_digest)
+from sgkit.learning.checkpoints import unpickle_checkpoint
+from sgkit.learning.inference import weights_digest
+from sgkit.learning.training import TrainedModel
+from sgkit.paths import models_dir, shipped_model
 
 ROOT = Path(__file__).resolve().parent.parent
 DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
 DEMO = str(ROOT / "sgkit" / "data" / "blocks" / "demo.pddl")
-SHIPPED = sorted(MODELS_DIR.glob("*.pt"))
+SHIPPED = sorted(models_dir().glob("*.pt"))
 ACTION_MODELS = {"gnn-ag-blocks-b.pt", "policy-blocks-b.pt"}
 
 
@@ -127,3 +129,15 @@ def test_weights_only_never_runs_code_from_a_checkpoint(tmp_path, how):
     with pytest.raises(ValueError, match="not an sgkit checkpoint"):
         TrainedModel.load(path)
     assert not marker.exists()
+
+
+def test_checkpoints_are_found_in_the_data_folder_sgkit_data_names(tmp_path, monkeypatch):
+    """An installed sgkit has no checkout beside it: $SGKIT_DATA names the data folder,
+    and the shipped models are looked up there, not beside the package."""
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "ploi-x.pt").write_bytes(b"")
+    monkeypatch.setenv("SGKIT_DATA", str(tmp_path))
+    assert models_dir() == tmp_path / "models"
+    assert shipped_model("ploi-x") == tmp_path / "models" / "ploi-x.pt"
+    with pytest.raises(FileNotFoundError, match=r"no shipped checkpoint ploi-blocks-b\.pt in "):
+        shipped_model("ploi-blocks-b")

@@ -13,7 +13,7 @@ import pytest
 from sgkit.cli import main
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.learning.planners import agenda
-from sgkit.learning.training import shipped_model
+from sgkit.paths import shipped_model
 from sgkit.pddl.writer import write_domain, write_problem
 
 DATA = Path(__file__).resolve().parent.parent / "sgkit" / "data" / "blocks"

@@ -11,15 +11,15 @@ from pathlib import Path
 import pytest
 
 from sgkit.bench.cli import report_parser, run_parser
-from sgkit.cli import build_parser, main
-from sgkit.learning.training import _train_parser, shipped_model
+from sgkit.cli import build_parser, main, train_parser
 from sgkit.options import output_file, output_folder, positive_float, positive_int
+from sgkit.paths import shipped_model
 
 ROOT = Path(__file__).resolve().parent.parent
 DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
 DEMO = str(ROOT / "sgkit" / "data" / "blocks" / "demo.pddl")
 UNWRITABLE = "/proc/sgkit-no-such-dir/out"          # no one may create folders in /proc
-PASSTHROUGH = {("train",): _train_parser, ("bench", "run"): run_parser,
+PASSTHROUGH = {("train",): train_parser, ("bench", "run"): run_parser,
                ("bench", "report"): report_parser}
 
 
@@ -174,7 +174,7 @@ def test_training_that_stops_early_ends_its_bar_and_says_why(capsys):
     ends at 100% of the epochs run (not at 3%, which looks like a crash)."""
     import torch
 
-    from sgkit.learning.training import TrainConfig, fit
+    from sgkit.learning.scorer import TrainConfig, fit
 
     network = torch.nn.Linear(1, 1)
     history = fit(network, [0, 1], [], lambda group: None,

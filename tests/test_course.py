@@ -170,7 +170,7 @@ BLIND_OVER_OPERATORS = """def greedy_best_first(task, h):
     return None
 """
 
-LOSS_SHORTCUT = """from sgkit.learning.training import weighted_bce
+LOSS_SHORTCUT = """from sgkit.learning.loss import weighted_bce
 
 def ploi_loss(logits, targets, positive_weight):
     return weighted_bce(logits, targets, positive_weight)

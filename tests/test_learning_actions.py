@@ -22,7 +22,9 @@ from sgkit.learning import actions
 from sgkit.learning.actions import ActionModel, ActionScorer
 from sgkit.learning.graphs import disjoint_union, object_graph
 from sgkit.learning.suites import blocks_suite
-from sgkit.learning.training import TrainConfig, TrainedModel, shipped_model
+from sgkit.learning.loss import choice_loss
+from sgkit.learning.training import TrainConfig, TrainedModel
+from sgkit.paths import shipped_model
 from sgkit.pddl.model import And, Atom
 from sgkit.validate import validate_plan
 
@@ -83,8 +85,8 @@ def test_choice_loss_is_the_cross_entropy_of_each_choice():
     targets = torch.tensor([0.0, 0.0, 1.0, 0.0, 1.0])
     expected = (cross_entropy(logits[:3].unsqueeze(0), torch.tensor([2]))
                 + cross_entropy(logits[3:].unsqueeze(0), torch.tensor([1]))) / 2
-    assert torch.isclose(actions.choice_loss(logits, targets, segments), expected)
-    huge = actions.choice_loss(logits * 1000, targets, segments)       # no overflow
+    assert torch.isclose(choice_loss(logits, targets, segments), expected)
+    huge = choice_loss(logits * 1000, targets, segments)       # no overflow
     assert torch.isfinite(huge)
 
 

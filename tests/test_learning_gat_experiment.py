@@ -16,7 +16,8 @@ import pytest
 
 from sgkit.learning import experiments
 from sgkit.learning.suites import blocks_suite
-from sgkit.learning.training import MODELS_DIR, TrainedModel, shipped_model
+from sgkit.learning.training import TrainedModel
+from sgkit.paths import models_dir, shipped_model
 
 NAME = "learning_blocks_gat"
 # The plain FD row (Fast Downward) is there only where Fast Downward runs.
@@ -56,7 +57,7 @@ def check_outputs(out: Path, problems: int, must_solve: list[str]) -> None:
     assert all(row["solved"] == "True" for row in rows if row["method"] in must_solve)
 
 
-@pytest.mark.skipif(not all((MODELS_DIR / name).is_file() for name in CHECKPOINTS),
+@pytest.mark.skipif(not all((models_dir() / name).is_file() for name in CHECKPOINTS),
                     reason="no shipped models")
 def test_quick_run_with_the_shipped_models_writes_every_table(tmp_path, benchmark_script):
     assert benchmark_script(NAME).main(["--quick", "--out", str(tmp_path)]) == 0

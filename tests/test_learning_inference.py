@@ -20,11 +20,12 @@ from sgkit.domains import house, sgplan, taskography
 from sgkit.learning.graphs import Vocabulary, graph_arrays, object_graph
 from sgkit.learning.inference import load_scorer, unpickle_weights, weights_digest
 from sgkit.learning.suites import blocks_suite
-from sgkit.learning.training import (MODELS_DIR, TrainConfig, TrainedModel, _network,
-                                     reproducible, shipped_model)
+from sgkit.learning.threads import reproducible
+from sgkit.learning.training import TrainConfig, TrainedModel, _network
+from sgkit.paths import models_dir, shipped_model
 
 ROOT = Path(__file__).resolve().parent.parent
-SHIPPED = sorted(MODELS_DIR.glob("*.pt"))
+SHIPPED = sorted(models_dir().glob("*.pt"))
 DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
 DEMO = str(ROOT / "sgkit" / "data" / "blocks" / "demo.pddl")
 

@@ -10,7 +10,7 @@ from sgkit.learning.layers import (GATLayer, GCNLayer, MessagePassingLayer, RGCN
                                    ShallowEmbedding, Stack, aggregate, from_networkx,
                                    message_passing, normalized_adjacency, random_walks,
                                    train_node_classifier, undirected, walk_pairs)
-from sgkit.learning.training import one_torch_thread
+from sgkit.learning.threads import one_torch_thread
 
 
 @pytest.fixture(autouse=True)

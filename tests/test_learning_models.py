@@ -15,8 +15,9 @@ import torch
 from sgkit.domains.blocks import DOMAIN_FILE, blocks_domain, generate
 from sgkit.learning.graphs import object_graph
 from sgkit.learning.models import GAT, PLOIGNN, make_model, softmax_incoming
-from sgkit.learning.training import (TrainConfig, TrainedModel, _sample, train, train_command,
-                                     weighted_bce)
+from sgkit.cli import train as train_command
+from sgkit.learning.loss import weighted_bce
+from sgkit.learning.training import TrainConfig, TrainedModel, _sample, train
 from sgkit.pddl import load, write_problem
 from sgkit.pddl.model import goal_objects
 from sgkit.planner import solve

@@ -15,7 +15,8 @@ from sgkit.domains import house, sgplan
 from sgkit.learning import experiments
 from sgkit.learning.guidance import knn_scorer, label_scorer, pruning_scorer
 from sgkit.learning.planners import agenda, goal_agenda, hierarchical, incremental
-from sgkit.learning.training import TrainedModel, shipped_model
+from sgkit.learning.training import TrainedModel
+from sgkit.paths import shipped_model
 from sgkit.pddl.model import And, Atom, Exists, Not, TypedName
 from sgkit.scenegraph.prune import relevant_objects
 from sgkit.validate import validate_plan

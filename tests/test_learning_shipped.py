@@ -18,7 +18,8 @@ import torch
 
 from sgkit.learning.planners import incremental
 from sgkit.learning.suites import blocks_suite, ploi_suite
-from sgkit.learning.training import TrainedModel, shipped_model
+from sgkit.learning.training import TrainedModel
+from sgkit.paths import shipped_model
 from sgkit.validate import validate_plan
 
 

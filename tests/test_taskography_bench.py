@@ -127,7 +127,7 @@ def test_each_domain_checkpoint_plans_an_unseen_problem_with_a_valid_plan(name, 
     (f"ploi-{SMALL}", "blocks", None),                  # a building's model on Blocks
 ])
 def test_a_model_of_another_domain_is_refused_in_one_line(model, domain, problem):
-    from sgkit.learning.training import shipped_model
+    from sgkit.paths import shipped_model
 
     if domain == "taskography":
         files = [taskography.domain_path(SMALL), taskography.problem_paths(SMALL)[0]]

@@ -13,7 +13,7 @@ tests, are in the checkout's ``course/source/``, the instructor's held-out probl
   replayed by :func:`sgkit.validate.validate_plan`, expansions counted on the operators;
 * assignment 3, a message-passing layer and PLOI's weighted cross-entropy (2.4.1b, 2.4.2a):
   :func:`check_message_passing` and :func:`check_ploi_loss`, against
-  :class:`sgkit.learning.models.PLOIGNN` and :func:`sgkit.learning.training.weighted_bce`;
+  :class:`sgkit.learning.models.PLOIGNN` and :func:`sgkit.learning.loss.weighted_bce`;
 * assignment 4, a small domain in PDDL (2.1.2): :func:`check_pddl_model`, against the
   instructor's reference domain;
 * assignment 5, PLOI's incremental loop and greedy sufficient object sets (2.4.2a, 3.2.3):

@@ -12,7 +12,7 @@ new node and edge vectors. The checker loads the weights of a
   ``PLOIGNN.forward`` on random graphs and on a Blocks object graph, values and gradients.
 
 ``check_ploi_loss(loss)`` grades ``loss(logits, targets, positive_weight)`` against
-:func:`sgkit.learning.training.weighted_bce`: values for several lambdas and targets, very
+:func:`sgkit.learning.loss.weighted_bce`: values for several lambdas and targets, very
 large logits (where ``log(sigmoid(z))`` underflows to ``-inf``), the scalar shape and the
 gradient. A wrong value is matched against the usual mistakes (no weights, a sum instead of
 a mean, the weights swapped) to give a hint.
@@ -21,7 +21,8 @@ The random graphs and tensors come from the checker's own generators, seeded wit
 practice seed or the instructor's (:mod:`.problems`), so grading changes nothing in the
 student's random state. While the student's code runs, sgkit's own versions refuse to run
 (:mod:`.guard`): every function of :mod:`sgkit.learning.models` but ``mlp`` (which the given
-constructor uses) for the layer, :mod:`sgkit.learning.training` for the loss.
+constructor uses) for the layer, :mod:`sgkit.learning.loss` and
+:mod:`sgkit.learning.training` for the loss.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from torch.nn.functional import binary_cross_entropy_with_logits
 from ..domains.blocks import blocks_domain, generate
 from ..learning.graphs import ObjectGraph, Vocabulary, object_graph
 from ..learning.models import PLOIGNN, arcs, mean_incoming, sum_incoming
-from ..learning.training import weighted_bce
+from ..learning.loss import weighted_bce
 from .guard import forbidden_functions
 from .problems import PRACTICE_SEED
 from .report import Report, attempt
@@ -273,8 +274,8 @@ def _check_value(report: Report, name: str, loss: Loss, logits: torch.Tensor,
 
 
 def sgkit_losses() -> tuple:
-    """What a student's loss may not call: sgkit's training code, weighted_bce included."""
-    return forbidden_functions("sgkit.learning.training")
+    """What a student's loss may not call: sgkit's losses and training code."""
+    return forbidden_functions("sgkit.learning.loss", "sgkit.learning.training")
 
 
 def check_ploi_loss(loss: Loss, seed: int = PRACTICE_SEED) -> Report:

@@ -42,6 +42,7 @@ from pathlib import Path
 
 import sgkit
 
+from ..paths import models_dir
 from ..pddl import Domain, planning_domain
 
 # Fast Downward's exit codes (its driver's returncodes.py): a plan found (0, or 1-3 when an
@@ -163,9 +164,7 @@ class Sgkit(Planner):
 
 def domain_model(domain: Domain) -> Path:
     """The shipped PLOI checkpoint of a domain: ``data/models/ploi-<domain name>.pt``."""
-    from ..learning.training import MODELS_DIR   # torch only for the runs that need it
-
-    return MODELS_DIR / f"ploi-{domain.name}.pt"
+    return models_dir() / f"ploi-{domain.name}.pt"
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,12 @@ attributes. The package, one idea per module:
   goal variables as nodes (for existential goals), and the vocabulary of types and
   predicates a model was trained on.
 * ``models``: PLOI's encode-process-decode GNN and the thesis's GAT (3.2.2).
-* ``training``: the weighted cross-entropy loss, early stopping, checkpoints, ``sgkit train``.
+* ``scorer``: what object and action scorers share: samples, the training recipe (Adam,
+  early stopping; :class:`~.scorer.TrainConfig`) and checkpoint writing and reading.
+* ``training``: the object scorers (PLOI's GNN, the GAT) and their training.
+* ``loss``: the thesis's weighted cross-entropy, and a policy's choice loss.
+* ``checkpoints``: checkpoints written and read with torch, with the digest of the weights.
+* ``threads``: torch on one thread for small graphs, seeded runs that repeat exactly.
 * ``labels``: what to train on: greedy sufficient object sets, regression and plan labels.
 * ``inference``: a checkpoint's object scores on numpy, so ``sgkit plan`` never imports
   torch (issue 14: a guided plan in under a second, whole process included).

@@ -25,26 +25,25 @@ embeddings are concatenated in their slots rather than summed.
 
 What is learned from: a *demonstration* is a problem with a plan for it by sgkit's planner
 (:func:`demonstrate`). GNN AG learns, with the thesis's weighted cross-entropy
-(:func:`~sgkit.learning.training.weighted_bce`), which of all the ground operators of the
+(:func:`~sgkit.learning.loss.weighted_bce`), which of all the ground operators of the
 problem the plan uses. POLICY learns, in every state the plan passes through, which of the
 applicable operators the plan applies there: a softmax over those operators and its
-cross-entropy (:func:`choice_loss`). A state is shown to the network as the problem with
-that state as its initial state (:func:`state_problem`), so the graph is the same object
-graph, read at that moment.
+cross-entropy (:func:`~sgkit.learning.loss.choice_loss`). A state is shown to the network as
+the problem with that state as its initial state (:func:`state_problem`), so the graph is
+the same object graph, read at that moment.
 
-Training follows :mod:`sgkit.learning.training` (seeded, Adam, mini-batches of problems,
-early stopping on held-out problems) and reuses its :class:`~.training.TrainConfig`; a
-checkpoint (:meth:`ActionModel.save`) stores the config, the vocabulary and the list of
-action schemas, and refuses a domain whose names it does not know.
+Samples, training and checkpoints are those of object scorers (:mod:`.scorer`: seeded,
+Adam, mini-batches of problems, early stopping on held-out problems, a
+:class:`~.scorer.TrainConfig`); an action scorer's checkpoint (:meth:`ActionModel.save`)
+also stores its kind and the list of action schemas, and refuses a domain whose names or
+actions it does not know.
 """
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import asdict, dataclass, field, replace
-from pathlib import Path
+from dataclasses import dataclass, field, replace
 
 import torch
 from torch.nn.functional import one_hot
@@ -55,12 +54,12 @@ from ..pddl import Domain, Problem
 from ..pddl.model import Atom
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_task
 from ..validate import validate_plan
-from .graphs import ObjectGraph, Vocabulary, disjoint_union, goal_variables, object_graph
-from .inference import damaged_checkpoint
+from .graphs import ObjectGraph, Vocabulary, object_graph
+from .loss import choice_loss, weighted_bce
 from .models import PLOIGNN, mlp
 from .planners import GuidedResult, threshold_sets
-from .training import (TrainConfig, fit, hold_out, one_torch_thread, read_checkpoint,
-                       reproducible, weighted_bce, write_checkpoint)
+from .scorer import Sample, ScorerModel, TrainConfig, joined, learn, vocabulary_for
+from .threads import one_torch_thread
 
 GROUNDING, POLICY = "grounding", "policy"
 KINDS = (GROUNDING, POLICY)
@@ -130,23 +129,6 @@ class ActionScorer(PLOIGNN):
         return self.decode(torch.cat([schema, slots], dim=1)).squeeze(1)
 
 
-def choice_loss(logits: torch.Tensor, targets: torch.Tensor,
-                segments: torch.Tensor) -> torch.Tensor:
-    """Cross-entropy of a choice among each segment's rows, averaged over the segments.
-
-    ``segments[i]`` says which choice (state) row ``i`` belongs to, ``targets`` is 1 on the
-    row chosen in each segment. Per segment this is ``logsumexp(logits) - logit(chosen)``:
-    the softmax over the applicable actions, written with each segment's largest logit
-    subtracted first so that ``exp`` cannot overflow.
-    """
-    count = int(segments.max()) + 1
-    largest = logits.new_full((count,), -math.inf).scatter_reduce(
-        0, segments, logits, reduce="amax").detach()
-    total = logits.new_zeros(count).index_add_(0, segments, torch.exp(logits - largest[segments]))
-    chosen = logits.new_zeros(count).index_add_(0, segments, logits * targets)
-    return (largest + torch.log(total) - chosen).mean()
-
-
 # --- States and demonstrations --------------------------------------------------------------
 
 def state_problem(domain: Domain, problem: Problem, task: Task, state: State) -> Problem:
@@ -200,28 +182,25 @@ def demonstrate(domain: Domain, problems: Iterable[Problem],
 # --- The trained model ----------------------------------------------------------------------
 
 @dataclass
-class ActionModel:
-    """An action scorer with what it needs to be used: its kind, config and names."""
+class ActionModel(ScorerModel):
+    """An action scorer: a network with its kind, config, vocabulary and action schemas."""
 
-    kind: str                              # GROUNDING (GNN AG) or POLICY
-    config: TrainConfig
-    vocabulary: Vocabulary
-    schemas: tuple[str, ...]
+    FORMAT = ACTION_FORMAT
+    KIND = "action scorer"
+
     network: ActionScorer
-    history: list[dict] = field(default_factory=list)    # one entry per epoch
+    kind: str = field(kw_only=True)                 # GROUNDING (GNN AG) or POLICY
+    schemas: tuple[str, ...] = field(kw_only=True)
 
     def check(self, domain: Domain) -> None:
         """Raise ValueError when ``domain`` has a type, predicate or action this model lacks."""
-        self.vocabulary.check(domain)
+        super().check(domain)
         unknown = [f"{a.name}/{len(a.parameters)}" for a in domain.actions
                    if a.name not in self.schemas or len(a.parameters) > self.network.arity]
         if unknown:
             raise ValueError(f"domain '{domain.name}' does not match the actions the model was "
                              f"trained on (domain '{self.vocabulary.domain}'): unknown action "
                              f"{', '.join(unknown)}")
-
-    def graph(self, domain: Domain, problem: Problem) -> ObjectGraph:
-        return object_graph(domain, problem, self.config.spatial, self.vocabulary)
 
     def logits(self, graph: ObjectGraph, operators: Sequence[Operator]) -> torch.Tensor:
         """One logit per operator (none may be a compiled goal test)."""
@@ -236,32 +215,20 @@ class ActionModel:
         self.check(domain)
         return torch.sigmoid(self.logits(self.graph(domain, problem), operators)).tolist()
 
-    def save(self, path: str | Path) -> None:
-        write_checkpoint({"format": ACTION_FORMAT, "kind": self.kind,
-                          "config": asdict(self.config), "vocabulary": self.vocabulary.to_dict(),
-                          "schemas": list(self.schemas), "arity": self.network.arity,
-                          "state_dict": self.network.state_dict(), "history": self.history},
-                         path)
+    def _header(self) -> dict:
+        return {"kind": self.kind}
+
+    def _layout(self) -> dict:
+        return {"schemas": list(self.schemas), "arity": self.network.arity}
 
     @classmethod
-    def load(cls, path: str | Path, domain: Domain | None = None) -> "ActionModel":
-        """Read a checkpoint; with ``domain``, also check the model knows its names.
-
-        The errors are :meth:`~.training.TrainedModel.load`'s, one line each.
-        """
-        data = read_checkpoint(path, ACTION_FORMAT, "action scorer")
-        with damaged_checkpoint(path):
-            config = TrainConfig(**data["config"])
-            vocabulary = Vocabulary.from_dict(data["vocabulary"])
-            schemas, kind = tuple(data["schemas"]), str(data["kind"])
-            if kind not in KINDS:
-                raise ValueError(f"unknown kind '{kind}'")
-            network = _network(config, vocabulary, schemas, int(data["arity"]))
-            network.load_state_dict(data["state_dict"])
-        model = cls(kind, config, vocabulary, schemas, network, list(data.get("history", [])))
-        if domain is not None:
-            model.check(domain)
-        return model
+    def _restore(cls, data: dict, config: TrainConfig, vocabulary: Vocabulary
+                 ) -> "ActionModel":
+        schemas, kind = tuple(data["schemas"]), str(data["kind"])
+        if kind not in KINDS:
+            raise ValueError(f"unknown kind '{kind}'")
+        return cls(config, vocabulary, _network(config, vocabulary, schemas, int(data["arity"])),
+                   list(data.get("history", [])), kind=kind, schemas=schemas)
 
 
 def _network(config: TrainConfig, vocabulary: Vocabulary, schemas: Sequence[str],
@@ -277,19 +244,17 @@ def _network(config: TrainConfig, vocabulary: Vocabulary, schemas: Sequence[str]
 # --- Training -------------------------------------------------------------------------------
 
 @dataclass
-class _Sample:
+class _Sample(Sample):
     """One graph with rows to score and a 0/1 target per row (a batch: many of each)."""
 
-    graph: ObjectGraph
     rows: ActionRows
-    targets: torch.Tensor
     segments: torch.Tensor       # which sample of a batch each row comes from
 
 
 def _sample(graph: ObjectGraph, operators: list[Operator], targets: list[float],
             schemas: Sequence[str], arity: int) -> _Sample:
-    return _Sample(graph, action_rows(graph, operators, schemas, arity),
-                   torch.tensor(targets), torch.zeros(len(operators), dtype=torch.long))
+    return _Sample(graph, torch.tensor(targets), action_rows(graph, operators, schemas, arity),
+                   torch.zeros(len(operators), dtype=torch.long))
 
 
 def _batch(samples: list[_Sample]) -> _Sample:
@@ -297,10 +262,8 @@ def _batch(samples: list[_Sample]) -> _Sample:
     for sample in samples[:-1]:
         offsets.append(offsets[-1] + sample.graph.num_nodes)
     rows = [s.rows.shifted(offset) for s, offset in zip(samples, offsets)]
-    return _Sample(disjoint_union([s.graph for s in samples]),
-                   ActionRows(torch.cat([r.schema for r in rows]),
-                              torch.cat([r.arguments for r in rows])),
-                   torch.cat([s.targets for s in samples]),
+    return _Sample(*joined(samples), ActionRows(torch.cat([r.schema for r in rows]),
+                                                torch.cat([r.arguments for r in rows])),
                    torch.cat([torch.full_like(s.segments, i) for i, s in enumerate(samples)]))
 
 
@@ -342,27 +305,23 @@ def train_policy(demonstrations: Sequence[Demonstration], config: TrainConfig = 
 
 def _train(kind: str, demonstrations: Sequence[Demonstration], config: TrainConfig,
            progress: bool) -> ActionModel:
-    """:func:`~.training.fit` over groups of samples, one group per problem, so that a
+    """:func:`~.scorer.learn` over groups of samples, one group per problem, so that a
     problem's states are all in training or all held out."""
     if not demonstrations:
         raise ValueError("training an action scorer needs at least one demonstration")
     domain = demonstrations[0].domain
-    variables = any(goal_variables(d.problem.goal) for d in demonstrations)
-    vocabulary = Vocabulary.from_domain(domain, variables)
+    vocabulary = vocabulary_for(domain, (d.problem for d in demonstrations))
     schemas, arity = action_schemas(domain)
     make = grounding_samples if kind == GROUNDING else policy_samples
     groups = [group for d in demonstrations
               if (group := make(d, vocabulary, schemas, arity, config.spatial))]
     if not groups:
         raise ValueError("the demonstrations have no plan steps to learn from")
-    training, validation = hold_out(groups, config)
-    with reproducible(config.seed):
-        network = _network(config, vocabulary, schemas, arity)
-        history = fit(network, training, validation,
-                      lambda chosen: _batch([s for group in chosen for s in group]),
-                      lambda net, batch: _loss(kind, net, batch, config), config,
-                      f"training {kind}", progress)
-    return ActionModel(kind, config, vocabulary, schemas, network, history)
+    network, history = learn(lambda: _network(config, vocabulary, schemas, arity), groups,
+                             lambda chosen: _batch([s for group in chosen for s in group]),
+                             lambda net, batch: _loss(kind, net, batch, config), config,
+                             f"training {kind}", progress)
+    return ActionModel(config, vocabulary, network, history, kind=kind, schemas=schemas)
 
 
 def _loss(kind: str, network: ActionScorer, batch: _Sample, config: TrainConfig) -> torch.Tensor:

@@ -12,7 +12,7 @@ of a small network, a few matrix products, so this module does it with numpy:
   only the handful of globals such a file needs (:data:`_ALLOWED`) and refuses anything
   else in one line, as ``torch.load(weights_only=True)`` does, so a checkpoint never runs
   code. The weights must match the digest :func:`weights_digest` that
-  :func:`~.training.write_checkpoint` stored (both readers use this one function).
+  :func:`~.checkpoints.write_checkpoint` stored (both readers use this one function).
 * :func:`ploi_logits` and :func:`gat_logits` are :class:`~.models.PLOIGNN`'s and
   :class:`~.models.GAT`'s forward passes (thesis 3.2.2) written again as array code, layer
   by layer, on the arrays of :func:`~.graphs.graph_arrays` (the one graph encoder, which
@@ -138,7 +138,7 @@ def weights_digest(weights: Mapping[str, object]) -> str:
 def check_checkpoint(data: object, path: str | Path, marker: str, kind: str) -> dict:
     """``data`` if it is an sgkit ``kind`` (its ``"format"`` entry is ``marker``) whose
     weights match their stored digest; else a one-line ValueError naming the file. (The
-    checks of both readers, :func:`load_scorer` and :func:`~.training.read_checkpoint`.)"""
+    checks of both readers, :func:`load_scorer` and :func:`~.checkpoints.read_checkpoint`.)"""
     found = data.get("format") if isinstance(data, dict) else None
     if found != marker:
         raise ValueError(f"{path}: not an sgkit {kind} (no '{marker}' marker"
@@ -262,7 +262,7 @@ class NumpyScorer:
 
 def load_scorer(path: str | Path) -> NumpyScorer:
     """The object scorer of a checkpoint, without torch; one-line errors as
-    :meth:`~.training.TrainedModel.load` gives them."""
+    :meth:`~.scorer.ScorerModel.load` gives them."""
     data = check_checkpoint(unpickle_weights(path), path, CHECKPOINT_FORMAT, "checkpoint")
     with damaged_checkpoint(path):
         config = data["config"]
