@@ -115,18 +115,18 @@ def map_atoms(formula: Formula, change: AtomChange) -> Formula:
     part of, and anywhere else it becomes true (an empty ``and``).
     """
     def rebuilt(f: Formula, bound: frozenset[str]) -> Formula | None:
-        match f:
-            case Atom():
-                return change(f, bound)
-            case Not(inner):
-                return Not(whole(inner, bound))
-            case And(parts) | Or(parts):
-                kept = (rebuilt(part, bound) for part in parts)
-                return type(f)(tuple(part for part in kept if part is not None))
-            case Imply(condition, consequence):
-                return Imply(whole(condition, bound), whole(consequence, bound))
-            case Exists(variables, body) | Forall(variables, body):
-                return type(f)(variables, whole(body, bound | {v.name for v in variables}))
+        # isinstance, most frequent first: this runs in grounding's inner loops.
+        if isinstance(f, Atom):
+            return change(f, bound)
+        if isinstance(f, (And, Or)):
+            kept = (rebuilt(part, bound) for part in f.parts)
+            return type(f)(tuple(part for part in kept if part is not None))
+        if isinstance(f, Not):
+            return Not(whole(f.formula, bound))
+        if isinstance(f, (Exists, Forall)):
+            return type(f)(f.variables, whole(f.body, bound | {v.name for v in f.variables}))
+        if isinstance(f, Imply):
+            return Imply(whole(f.condition, bound), whole(f.consequence, bound))
         raise TypeError(f"not a formula: {f!r}")
 
     def whole(f: Formula, bound: frozenset[str]) -> Formula:
@@ -141,5 +141,8 @@ def substitute(formula: Formula, binding: dict[str, str]) -> Formula:
 
     A quantifier's own variables shadow the binding inside its body.
     """
-    return map_atoms(formula, lambda atom, bound: Atom(atom.predicate, tuple(
-        arg if arg in bound else binding.get(arg, arg) for arg in atom.args)))
+    def replaced(atom: Atom, bound: frozenset[str]) -> Atom:
+        return Atom(atom.predicate, tuple([arg if arg in bound else binding.get(arg, arg)
+                                           for arg in atom.args]))
+
+    return map_atoms(formula, replaced)
