@@ -66,7 +66,8 @@ from sgkit.bench.blocks_gat import (FD, INCREMENTAL, action_baselines, load_mode
                                     train_all)
 from sgkit.bench.runner import machine
 from sgkit.learning.actions import ActionModel
-from sgkit.learning.training import MODELS_DIR, TrainedModel
+from sgkit.learning.training import TrainedModel
+from sgkit.paths import models_dir
 from sgkit.viz.plots import figure_20, save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -309,7 +310,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.quick and args.train and args.models is None:
         sys.exit(f"{NAME}: --quick --train would overwrite the shipped checkpoints with "
                  "5-epoch ones; give them a folder with --models DIR")
-    args.models = args.models or MODELS_DIR
+    args.models = args.models or models_dir()
     if args.out is None:        # a quick run must not overwrite the committed results
         args.out = ROOT / "benchmarks" / ("out/quick" if args.quick else "")
     for folder in (args.out / "figures", args.out / "results"):

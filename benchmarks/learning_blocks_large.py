@@ -86,7 +86,7 @@ from sgkit.bench.blocks_large import (CHECKPOINTS, CONFIG, FD_ORACLE, FD_PLAIN, 
                                       thesis_ratio, train_all, where_time_goes, with_cpu)
 from sgkit.bench.runner import machine  # noqa: E402
 from sgkit.learning.suites import PLOI_SUITE  # noqa: E402
-from sgkit.learning.training import MODELS_DIR  # noqa: E402
+from sgkit.paths import models_dir  # noqa: E402
 from sgkit.viz.plots import figure_19, save_figure, table_7_times  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -353,7 +353,7 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                         help="runs of Tables 7 and 8, the median kept (default 3; --quick: 1)")
     parser.add_argument("--no-fd", dest="fd", action="store_false",
                         help="leave out Table 7's Fast Downward rows")
-    parser.add_argument("--models", type=Path, default=MODELS_DIR,
+    parser.add_argument("--models", type=Path, default=models_dir(),
                         help="where the checkpoints are read (and written by --train)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks",
                         help="folder for the .md, figures/ and results/")

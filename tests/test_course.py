@@ -154,7 +154,7 @@ def greedy_best_first(task, h):
     return sgkit_gbfs(task, h).plan
 """
 
-LOSS_SHORTCUT = """from sgkit.learning.training import weighted_bce
+LOSS_SHORTCUT = """from sgkit.learning.loss import weighted_bce
 
 def ploi_loss(logits, targets, positive_weight):
     return weighted_bce(logits, targets, positive_weight)

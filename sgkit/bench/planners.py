@@ -42,8 +42,8 @@ from pathlib import Path
 
 import sgkit
 
-from ..domains.pddlgym import load_domain
-from ..pddl import Domain
+from ..paths import models_dir
+from ..pddl import Domain, planning_domain
 
 # Fast Downward's exit codes (its driver's returncodes.py): a plan found (0, or 1-3 when an
 # anytime search then ran out of memory or time), no plan, proven (10: by the translator,
@@ -164,9 +164,7 @@ class Sgkit(Planner):
 
 def domain_model(domain: Domain) -> Path:
     """The shipped PLOI checkpoint of a domain: ``data/models/ploi-<domain name>.pt``."""
-    from ..learning.training import MODELS_DIR   # torch only for the runs that need it
-
-    return MODELS_DIR / f"ploi-{domain.name}.pt"
+    return models_dir() / f"ploi-{domain.name}.pt"
 
 
 @dataclass(frozen=True)
@@ -192,7 +190,7 @@ class SgkitGuided(Sgkit):
 
 @cache
 def parse_domain_file(path: Path) -> Domain:
-    return load_domain(path)[1]
+    return planning_domain(path)
 
 
 # --- Fast Downward ---------------------------------------------------------------------------
