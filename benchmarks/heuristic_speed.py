@@ -27,7 +27,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from relaxation_equivalence import (PDDLGYM, TASKOGRAPHY, header, numpy_version,  # noqa: E402
                                     walk_states)
-from sgkit.domains import blocks, pddlgym  # noqa: E402
+from sgkit.domains import blocks  # noqa: E402
+from sgkit.pddl import load  # noqa: E402
 from sgkit.grounding import Task, ground  # noqa: E402
 from sgkit.heuristics import relaxation  # noqa: E402
 
@@ -36,7 +37,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def tasks() -> list[tuple[str, str, Task]]:
     """(group, problem, task): make demo's problem and the groups issue 12 names."""
-    found = [("blocks-12 (make demo)", "demo", ground(*pddlgym.load(
+    found = [("blocks-12 (make demo)", "demo", ground(*load(
         ROOT / "sgkit" / "data" / "blocks" / "domain.pddl",
         ROOT / "sgkit" / "data" / "blocks" / "demo.pddl")))]
     found += [("blocks-100", f"blocks-100-{seed}",
@@ -45,9 +46,9 @@ def tasks() -> list[tuple[str, str, Task]]:
                                       ("logistics-large", "manylogistics",
                                        "manylogistics_test", "problem40")):
         problem = PDDLGYM / folder / f"{name}.pddl"
-        found.append((group, name, ground(*pddlgym.load(PDDLGYM / f"{stem}.pddl", problem))))
+        found.append((group, name, ground(*load(PDDLGYM / f"{stem}.pddl", problem))))
     building = TASKOGRAPHY / "taskographyv2tiny10"
-    found.append(("taskography v2tiny10", "problem0", ground(*pddlgym.load(
+    found.append(("taskography v2tiny10", "problem0", ground(*load(
         building / "domain.pddl", building / "train" / "problem0.pddl"))))
     return found
 

@@ -31,7 +31,7 @@ from pathlib import Path
 
 from sgkit.bench.planners import Planner, Sgkit, planners
 from sgkit.bench.runner import ask, load_average, machine
-from sgkit.domains.pddlgym import load
+from sgkit.pddl import load
 from sgkit.validate import parse_plan, validate_plan
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -32,7 +32,7 @@ from pathlib import Path
 
 from sgkit.bench.runner import machine
 from sgkit.domains import blocks, pddlgym
-from sgkit.domains.pddlgym import load
+from sgkit.pddl import load
 from sgkit.domains.sgplan import sgplan_domain
 from sgkit.domains.sgplan.generate import make_spec, task_problem
 from sgkit.grounding import Task, ground
@@ -88,7 +88,7 @@ def tasks() -> Iterator[tuple[str, Callable[[], Task]]]:
     for stem, folder, count in PDDLGYM_TASKS:
         for file in pddlgym.problem_files(PDDLGYM / folder)[:count]:
             yield f"{folder}/{file.stem}", partial(
-                lambda stem, file: ground(*pddlgym.load(PDDLGYM / f"{stem}.pddl", file)),
+                lambda stem, file: ground(*load(PDDLGYM / f"{stem}.pddl", file)),
                 stem, file)
     for code in SGPLAN_CODES:
         spec = make_spec(seed=0, split="train", code=code, index=0)

@@ -100,9 +100,7 @@ def test_no_module_imports_a_layer_above_its_own():
     assert not found, "\n".join(found)
 
 
-@pytest.mark.xfail(strict=True, reason="planner.py -> domains.pddlgym: the PDDL file loader "
-                   "moves to sgkit.pddl (helper walker, issue 13); remove this mark then")
-def test_the_known_leak_is_gone():
+def test_the_pipeline_does_not_reach_up_to_the_domains():
     path = ROOT / "planner.py"
     names = [name for _, name in imported(ast.parse(path.read_text()), "sgkit.planner", False)]
     assert not any(layer(name) > layer("sgkit.planner") for name in names)

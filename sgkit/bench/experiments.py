@@ -28,7 +28,7 @@ from ..learning.planners import (PLANNERS, Attempt, GuidedResult, GuideOptions, 
 from ..pddl import Domain, Problem
 from ..planner import solve
 from ..progress import progress as progress_bar
-from ..search.result import Budget, PlanResult
+from ..search.result import Budget
 from ..validate import validate_plan
 from .planners import planners
 from .runner import solve_with_peer

@@ -53,11 +53,9 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
-import numpy as np
-
 from ..grounding.mutexes import mutex_groups
 from ..grounding.task import ConditionalEffect, Operator, Task
-from ..heuristics.relaxation import RelaxedTask
+from ..heuristics.relaxation import Propagation
 from .common import SearchStats
 from .result import Budget, PlanResult
 
@@ -159,7 +157,7 @@ class FactCosts:
     ``kind="add"`` sums the costs of an operator's preconditions (h_add: informative, not
     admissible); ``kind="max"`` takes their maximum (h_max: admissible, weaker). The costs
     are the heuristics package's, solved once from the initial state
-    (:meth:`sgkit.heuristics.relaxation.RelaxedTask.fact_costs`, what h_add and h_max
+    (:meth:`sgkit.heuristics.relaxation.Propagation.fact_costs`, what h_add and h_max
     solve in every state of a forward search); only the way a partial state is scored
     differs. ``h(facts)`` estimates a partial state (inf: unreachable).
     """
@@ -168,8 +166,7 @@ class FactCosts:
         if kind not in ("add", "max"):
             raise ValueError(f"unknown fact cost '{kind}': choose 'add' or 'max'")
         self.additive = kind == "add"
-        cost, _, _ = RelaxedTask(task).fact_costs(task.init,
-                                                  np.add if self.additive else np.maximum)
+        cost, _, _ = Propagation(task).fact_costs(task.init, self.additive)
         self.cost: list[float] = cost.tolist()
 
     def __call__(self, facts: frozenset[int]) -> float:
