@@ -20,6 +20,9 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --upgrade pip
 	$(PY) -m pip install --index-url $(TORCH_INDEX) "torch==2.13.0"
 	$(PY) -m pip install -e ".[test,peers]"
+	# Compile the relaxed heuristics' loops once now (numba caches them beside the source),
+	# so that no later plan pays the 10-20 s of a first compilation inside its time limit.
+	SGKIT_JIT=1 $(PY) -m sgkit.cli plan sgkit/data/blocks/domain.pddl sgkit/data/blocks/demo.pddl > /dev/null
 	touch $@
 
 # The public PDDL files of the tests (PDDLGym and ALFWorld wheels): only the tests need them.
