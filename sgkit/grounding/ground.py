@@ -27,6 +27,7 @@ import gc
 import time
 from contextlib import contextmanager
 from collections import deque
+from collections.abc import Iterator
 from operator import itemgetter
 from dataclasses import dataclass
 from typing import Callable
@@ -536,11 +537,15 @@ def _unify(terms: tuple[str, ...], args: tuple[str, ...],
 
 
 @contextmanager
-def _without_garbage_collector():
-    """Pause the cycle collector while grounding allocates its many small objects.
+def without_garbage_collector() -> Iterator[None]:
+    """Pause the cycle collector while grounding or a search allocates many small objects.
 
-    Grounding 150 blocks creates hundreds of thousands of tuples, sets and dicts, none of
-    them cyclic; the collector would rescan them over and over and double grounding time.
+    Grounding 150 blocks creates hundreds of thousands of tuples, sets and dicts, and a
+    search millions of states, parent links and open-list entries, none of them cyclic:
+    reference counting frees them, while the collector, which runs every 700 net
+    allocations and now and then walks every survivor, would rescan them over and over.
+    It doubled grounding time on 150 blocks, and the time per expansion on PDDLGym's
+    manylogistics test problem 40 (64,700 operators).
     """
     was_enabled = gc.isenabled()
     gc.disable()
@@ -560,7 +565,7 @@ def ground(domain: Domain, problem: Problem, timeout: float | None = None) -> Ta
     """
     deadline = None if timeout is None else time.perf_counter() + timeout
     try:
-        with _without_garbage_collector():
+        with without_garbage_collector():
             return Grounder(domain, problem, deadline).task()
     except MemoryError:
         raise GroundingLimit("memory while grounding") from None

@@ -29,11 +29,9 @@ first-in first-out, so the same task gives the same plan every time.
 
 from __future__ import annotations
 
-import gc
-from collections.abc import Iterator
-from contextlib import contextmanager
 from typing import Callable
 
+from ..grounding.ground import without_garbage_collector
 from ..grounding.task import Task
 from ..heuristics.base import Heuristic
 from .best_first import astar, greedy_best_first, lazy_greedy_best_first, weighted_astar
@@ -78,30 +76,10 @@ def search(task: Task, strategy: str, heuristic: Heuristic | None = None,
     if strategy not in TAKES_HEURISTIC and heuristic is not None:
         raise ValueError(f"search strategy '{strategy}' takes no heuristic; pass None, or "
                          f"choose one of {', '.join(sorted(TAKES_HEURISTIC))}")
-    with cycle_collection_paused():
+    with without_garbage_collector():
         if strategy in TAKES_HEURISTIC:
             return SEARCHES[strategy](task, heuristic, budget)
         return SEARCHES[strategy](task, budget)
-
-
-@contextmanager
-def cycle_collection_paused() -> Iterator[None]:
-    """Pause Python's cyclic garbage collector while a search runs.
-
-    A search makes millions of small objects that form no cycles (states, parent links,
-    open-list entries), which plain reference counting frees. The cyclic collector frees
-    none of them, yet it runs every 700 net allocations, and one run in a hundred, once the
-    survivors have grown by a quarter, walks *all* of them: on a large task (PDDLGym's
-    manylogistics test problem 40, 64,700 operators) that doubled the time per expansion.
-    Reference counting still frees everything as usual; the collector resumes afterwards.
-    """
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was_enabled:
-            gc.enable()
 
 
 __all__ = [
