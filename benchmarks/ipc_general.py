@@ -3,8 +3,8 @@
 Issue 11 asks that sgkit solve as many IPC problems as Fast Downward's lama-first within 60 s.
 The public IPC collection is not on this machine, but PDDLGym's PDDL files are, and most of
 its domains are IPC domains or classic ones written the IPC way (blocks, depot, elevator
-(miconic), ferry, grid, gripper, hanoi, hiking, logistics, sokoban, spanner, tireworld,
-visitall...). This script takes, from each, the problems the issue's own measurement took:
+(miconic), ferry, grid, gripper, hanoi, hiking, logistics, sokoban, spanner, tsp,
+visitall). This script takes, from each, the problems the issue's own measurement took:
 the first four and one from the middle of its test split (its train split when it has no test
 split), plus the eight problems of ``tests/data/ipc``. Every planner runs as a whole process
 under the same wall-clock and memory limits (:func:`sgkit.bench.runner.ask`), and every plan
@@ -31,6 +31,7 @@ from pathlib import Path
 
 from sgkit.bench.planners import Planner, Sgkit, planners
 from sgkit.bench.runner import ask, load_average, machine
+from sgkit.errors import PDDLError
 from sgkit.pddl import load
 from sgkit.validate import parse_plan, validate_plan
 
@@ -38,14 +39,16 @@ ROOT = Path(__file__).resolve().parent.parent
 PDDLGYM = ROOT / "tests" / "data" / "external" / "pddlgym" / "pddl"
 IPC = ROOT / "tests" / "data" / "ipc"
 # PDDLGym's domains of IPC (or classic IPC-style) origin; the many* ones are its larger
-# generated versions of blocks, ferry, grid, gripper, logistics, miconic and tireworld.
+# generated versions of blocks, ferry, grid, gripper, logistics and miconic.
+# (PDDLGym's tireworld is the probabilistic IPC domain, which no classical planner reads.)
 PDDLGYM_DOMAINS = ("depot", "elevator", "hanoi", "hiking", "manyblockssmallpiles", "manyferry",
-                   "manygrid", "manygripper", "manylogistics", "manymiconic", "manytireworld",
-                   "sokoban", "spannerlearning", "tsp", "visit_all")
+                   "manygrid", "manygripper", "manylogistics", "manymiconic", "sokoban",
+                   "spannerlearning", "tsp", "visit_all")
 SGKIT_PLANNERS = {"sgkit": Sgkit("sgkit", "sgkit plan (default search)"),
                   "sgkit-lazy-ff": Sgkit("sgkit-lazy-ff", "sgkit: lazy greedy, h_FF, preferred"),
                   "sgkit-lama": Sgkit("sgkit-lama", "sgkit: LAMA-first's search", search="lama")}
 MEMORY_MB = 4096
+FIELDS = ["domain", "problem", "planner", "reason", "valid", "solved", "wall", "length"]
 
 
 def commit() -> str:
@@ -96,10 +99,24 @@ def plain_files(domain: Path, problem: Path, folder: Path) -> tuple[Path, Path]:
     return domain_out, problem_out
 
 
+def read_rows(path: Path) -> list[dict]:
+    """The runs of an earlier (perhaps interrupted) run's CSV, typed as :func:`measure`'s."""
+    with path.open(newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    for row in rows:
+        row["solved"] = row["solved"] == "True"
+        row["wall"] = float(row["wall"])
+    return rows
+
+
 def measure(planner: Planner, domain: Path, problem: Path, timeout: float) -> dict:
     with tempfile.TemporaryDirectory(prefix="sgkit-ipc-") as name:
         folder = Path(name)
-        domain_file, problem_file = plain_files(domain, problem, folder)
+        try:
+            domain_file, problem_file = plain_files(domain, problem, folder)
+        except PDDLError as error:           # a file sgkit cannot read: no planner is asked
+            return {"planner": planner.name, "reason": "unreadable", "valid": str(error),
+                    "solved": False, "wall": 0.0, "length": ""}
         answer, wall = ask(planner, domain_file, problem_file, folder, timeout, MEMORY_MB)
         verdict, steps = "", []
         if answer.reason == "solved":
@@ -144,6 +161,8 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "ipc_general.md")
     parser.add_argument("--csv", type=Path,
                         default=ROOT / "benchmarks" / "results" / "ipc_general.csv")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the runs already in --csv and measure only the others")
     args = parser.parse_args()
     names = args.planners.split(",")
     try:
@@ -153,19 +172,27 @@ def main() -> int:
     if not PDDLGYM.is_dir():
         parser.error(f"{PDDLGYM} is missing: run `python scripts/fetch_test_data.py`")
     started, load_before, measured = datetime.now(timezone.utc), load_average(), commit()
-    rows = []
-    for domain_name, domain, problem in cases():
-        for planner in chosen:
-            row = {"domain": domain_name, "problem": problem.name,
-                   **measure(planner, domain, problem, args.timeout)}
-            rows.append(row)
-            print(f"{domain_name:22} {problem.name:28} {planner.name:14} {row['reason']:8} "
-                  f"{row['valid']:7} {row['wall']:7.2f} s", flush=True)
+    done = {} if not args.resume else {
+        (row["domain"], row["problem"], row["planner"]): row for row in read_rows(args.csv)}
     args.csv.parent.mkdir(parents=True, exist_ok=True)
-    with args.csv.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    rows = []
+    with args.csv.open("a" if args.resume else "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=FIELDS)
+        if not done:
+            writer.writeheader()
+        for domain_name, domain, problem in cases():
+            for planner in chosen:
+                key = (domain_name, problem.name, planner.name)
+                if key in done:
+                    rows.append(done[key])
+                    continue
+                row = {"domain": domain_name, "problem": problem.name,
+                       **measure(planner, domain, problem, args.timeout)}
+                rows.append(row)
+                writer.writerow(row)
+                handle.flush()              # a run measured is a run kept, whatever follows
+                print(f"{domain_name:22} {problem.name:28} {planner.name:14} {row['reason']:8} "
+                      f"{row['valid']:7} {row['wall']:7.2f} s", flush=True)
     invalid = [r for r in rows if r["valid"] == "INVALID"]
     command = f"python benchmarks/ipc_general.py --timeout {args.timeout:g} --planners {args.planners}"
     lines = ["# IPC domains in general: sgkit and Fast Downward lama-first", "",
