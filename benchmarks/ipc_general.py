@@ -59,6 +59,11 @@ def commit() -> str:
     return (git("rev-parse", "--short", "HEAD") or "unknown") + ("+" if git("status", "--porcelain", "sgkit") else "")
 
 
+def shown(path: Path) -> str:
+    """A path as a report names it: relative to the repository when inside it."""
+    return str(path.resolve().relative_to(ROOT)) if path.resolve().is_relative_to(ROOT) else str(path)
+
+
 def natural_key(path: Path) -> list:
     return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path.name)]
 
@@ -206,7 +211,7 @@ def main() -> int:
              f"Invalid plans: {len(invalid)}" + (": " + ", ".join(
                  f"{r['planner']} on {r['domain']} {r['problem']}" for r in invalid)
                  if invalid else "."),
-             "", f"One line per run: `{args.csv.relative_to(ROOT)}`."]
+             "", f"One line per run: `{shown(args.csv)}`."]
     args.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}")
     return 0
