@@ -37,7 +37,7 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
-from ..grounding.task import Task
+from ..grounding.task import Operator, State, Task
 from ..heuristics.base import Blind, GoalCount, Heuristic
 from .common import SearchStats, extract_plan
 from .open_list import AlternatingOpenList
@@ -149,14 +149,26 @@ def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
     return stats.result("unsolvable")
 
 
-def pop_new_state(task: Task, frontier, parents: dict) -> tuple | None:
-    """Lazy search's step: take ``(parent, op)`` entries off ``frontier`` until one leads to
-    a state not in ``parents``; ``(parent, op, state)``, or None once the frontier is empty."""
+def queue_successors(frontier, stats: SearchStats, key: tuple, state: State,
+                     applicable: list[Operator], preferred: set[Operator]) -> None:
+    """Lazy search's push: an entry ``(state, op)`` per applicable operator, all keyed by
+    ``state``'s values, those through ``preferred`` operators also in the preferred queue."""
+    entries = [(state, op) for op in applicable]
+    frontier.push(key, entries, [entry for entry in entries if entry[1] in preferred])
+    stats.generated += len(entries)
+    stats.frontier(len(frontier))
+
+
+def pop_new_state(task: Task, frontier, parents: dict) -> State | None:
+    """Lazy search's pop: take ``(parent, op)`` entries off ``frontier`` until one leads to
+    a state not in ``parents``, record how it was reached and return it; None once the
+    frontier is empty."""
     while frontier:
         _, (parent, op) = frontier.pop()
         state = task.apply(op, parent)
         if state not in parents:
-            return parent, op, state
+            parents[state] = (parent, op)
+            return state
     return None
 
 
@@ -192,16 +204,10 @@ def lazy_greedy_best_first(task: Task, heuristic: Heuristic | None = None,
             if reason := budget.exceeded(stats.expanded):
                 return stats.result(reason)
             stats.expanded += 1
-            preferred_ops = set(preferred_ops)
-            successors = [(state, op) for op in task.applicable(state)]
-            frontier.push((value,), successors,
-                          [entry for entry in successors if entry[1] in preferred_ops])
-            stats.generated += len(successors)
-            stats.frontier(len(frontier))
-        popped = pop_new_state(task, frontier, parents)
-        if popped is None:
+            queue_successors(frontier, stats, (value,), state, list(task.applicable(state)),
+                             set(preferred_ops))
+        state = pop_new_state(task, frontier, parents)
+        if state is None:
             return stats.result("unsolvable")
-        parent, op, state = popped
-        parents[state] = (parent, op)
         if task.is_goal(state):
             return stats.result("solved", extract_plan(parents, state))

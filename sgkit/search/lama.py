@@ -44,7 +44,7 @@ from math import inf
 from ..grounding.task import Operator, Task
 from ..heuristics.landmarks import LandmarkCount
 from ..heuristics.relaxation import HFF
-from .best_first import pop_new_state
+from .best_first import pop_new_state, queue_successors
 from .common import SearchStats, extract_plan
 from .open_list import AlternatingOpenList
 from .result import Budget, PlanResult
@@ -93,14 +93,9 @@ def lama(task: Task, budget: Budget | None = None, boost: int = 1000,
             preferred = {original[id(op)] for op in ff_preferred}
             if landmark_preferred:
                 preferred.update(landmarks.achieving(state, needed, applicable))
-            frontier.push(values, [(state, op) for op in applicable],
-                          [(state, op) for op in applicable if op in preferred])
-            stats.generated += len(applicable)
-            stats.frontier(len(frontier))
-        popped = pop_new_state(task, frontier, parents)
-        if popped is None:
+            queue_successors(frontier, stats, values, state, applicable, preferred)
+        state = pop_new_state(task, frontier, parents)
+        if state is None:
             return stats.result("unsolvable")
-        parent, op, state = popped
-        parents[state] = (parent, op)
         if task.is_goal(state):
             return stats.result("solved", extract_plan(parents, state))
