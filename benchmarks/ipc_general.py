@@ -32,7 +32,7 @@ from pathlib import Path
 from sgkit.bench.planners import Planner, Sgkit, planners
 from sgkit.bench.runner import ask, load_average, machine
 from sgkit.errors import PDDLError
-from sgkit.pddl import load
+from sgkit.pddl import load, write_domain, write_problem
 from sgkit.validate import parse_plan, validate_plan
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -45,7 +45,6 @@ PDDLGYM_DOMAINS = ("depot", "elevator", "hanoi", "hiking", "manyblockssmallpiles
                    "manygrid", "manygripper", "manylogistics", "manymiconic", "sokoban",
                    "spannerlearning", "tsp", "visit_all")
 SGKIT_PLANNERS = {"sgkit": Sgkit("sgkit", "sgkit plan (default search)"),
-                  "sgkit-lazy-ff": Sgkit("sgkit-lazy-ff", "sgkit: lazy greedy, h_FF, preferred"),
                   "sgkit-lama": Sgkit("sgkit-lama", "sgkit: LAMA-first's search", search="lama")}
 MEMORY_MB = 4096
 FIELDS = ["domain", "problem", "planner", "reason", "valid", "solved", "wall", "length"]
@@ -56,7 +55,8 @@ def commit() -> str:
     def git(*args: str) -> str:
         return subprocess.run(["git", "-C", str(ROOT), *args], capture_output=True,
                               text=True).stdout.strip()
-    return (git("rev-parse", "--short", "HEAD") or "unknown") + ("+" if git("status", "--porcelain", "sgkit") else "")
+    changed = "+" if git("status", "--porcelain", "sgkit") else ""
+    return (git("rev-parse", "--short", "HEAD") or "unknown") + changed
 
 
 def shown(path: Path) -> str:
@@ -94,9 +94,7 @@ def cases() -> list[tuple[str, Path, Path]]:
 
 def plain_files(domain: Path, problem: Path, folder: Path) -> tuple[Path, Path]:
     """The two files every planner reads: PDDLGym's action predicates removed (by
-    :func:`sgkit.domains.pddlgym.load`) and written back as plain PDDL."""
-    from sgkit.pddl import write_domain, write_problem
-
+    :func:`sgkit.pddl.load`) and written back as plain PDDL."""
     parsed_domain, parsed_problem = load(domain, problem)
     domain_out, problem_out = folder / "domain.pddl", folder / "problem.pddl"
     domain_out.write_text(write_domain(parsed_domain))
