@@ -69,11 +69,10 @@ def natural_key(path: Path) -> list:
 
 
 def sample(problems: list[Path]) -> list[Path]:
-    """The first four problems and one from the middle, as the issue's measurement took."""
-    chosen = problems[:4]
-    if len(problems) > 4:
-        chosen.append(problems[len(problems) // 2])
-    return chosen
+    """The first four problems and one from the middle of the others, as the issue's
+    measurement took (the middle of them all would be one of the first four below 8)."""
+    rest = problems[4:]
+    return problems[:4] + ([rest[len(rest) // 2]] if rest else [])
 
 
 def cases() -> list[tuple[str, Path, Path]]:
