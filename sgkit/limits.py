@@ -25,6 +25,7 @@ This module imports nothing of sgkit, so any layer may use it.
 
 from __future__ import annotations
 
+import gc
 import os
 import resource
 import signal
@@ -111,6 +112,21 @@ def memory_bound(megabytes: int) -> Iterator[None]:
         resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
 
 
+#: Seconds until a deadline that rang during a garbage collection rings again.
+RING_AGAIN = 0.01
+collecting = False
+
+
+def _note_collection(phase: str, info: dict) -> None:
+    """Keep :data:`collecting` true while the garbage collector runs, and with it the
+    finalisers (``__del__``) of what it frees."""
+    global collecting
+    collecting = phase == "start"
+
+
+gc.callbacks.append(_note_collection)
+
+
 @contextmanager
 def deadline(seconds: float | None, started: float | None = None,
              stop: Stop | None = None) -> Iterator[None]:
@@ -127,6 +143,9 @@ def deadline(seconds: float | None, started: float | None = None,
         return
 
     def expire(signum: int, frame: FrameType | None) -> None:
+        if collecting:           # in a finaliser an exception is printed and dropped:
+            signal.setitimer(signal.ITIMER_REAL, RING_AGAIN)     # ring again just after
+            return
         limit = LimitReached(f"timeout while {phase(frame)}", f"{seconds:g} s")
         if stop is not None:
             stop(limit)
