@@ -46,13 +46,17 @@ MIN_MEMORY_MB = 128
 #: reach a point where it can stop (a C call runs to its end), printing the reason, exiting.
 EXIT_MARGIN = 1.0
 
-#: The phase a limit was hit in, by the innermost sgkit module on the stack (the first
-#: matching prefix wins, so the more specific ones come first).
-PHASES = (("sgkit.domains.pddlgym", "parsing"), ("sgkit.pddl", "parsing"),
-          ("sgkit.grounding", "grounding"), ("sgkit.heuristics", "searching"),
-          ("sgkit.search", "searching"), ("sgkit.validate", "validating"),
-          ("sgkit.scenegraph", "pruning"), ("sgkit.learning", "learning"),
-          ("sgkit.domains", "generating"), ("sgkit.bench", "benchmarking"))
+#: The phases of the planning pipeline, by module prefix (the first match wins, so the more
+#: specific ones come first). A later phase calls helpers of the earlier layers (the search
+#: applies operators with the grounding's successor generator, the grounding builds formulas
+#: with ``sgkit.pddl``), so the phase is that of the *outermost* pipeline frame on the stack.
+PIPELINE = (("sgkit.domains.pddlgym", "parsing"), ("sgkit.pddl", "parsing"),
+            ("sgkit.grounding", "grounding"), ("sgkit.heuristics", "searching"),
+            ("sgkit.search", "searching"), ("sgkit.validate", "validating"))
+#: Commands that wrap the pipeline; named only when no pipeline frame is on the stack (a
+#: guided plan that runs out of time in its search reports "searching", not "learning").
+WRAPPERS = (("sgkit.scenegraph", "pruning"), ("sgkit.learning", "learning"),
+            ("sgkit.domains", "generating"), ("sgkit.bench", "benchmarking"))
 
 
 class LimitReached(BaseException):
@@ -64,15 +68,23 @@ class LimitReached(BaseException):
         super().__init__(reason)
 
 
+def _phase_of(frame: FrameType, phases: tuple[tuple[str, str], ...]) -> str | None:
+    module = frame.f_globals.get("__name__", "")
+    for prefix, name in phases:
+        if module == prefix or module.startswith(prefix + "."):
+            return name
+    return None
+
+
 def phase(frame: FrameType | None) -> str:
-    """The phase of the innermost sgkit frame at or above ``frame`` ("parsing", ...)."""
+    """What the command was doing when ``frame`` ran: the phase of the outermost pipeline
+    frame on the stack ("parsing", "grounding", ...), else that of the innermost wrapper."""
+    outermost = wrapper = None
     while frame is not None:
-        module = frame.f_globals.get("__name__", "")
-        for prefix, name in PHASES:
-            if module == prefix or module.startswith(prefix + "."):
-                return name
+        outermost = _phase_of(frame, PIPELINE) or outermost
+        wrapper = wrapper or _phase_of(frame, WRAPPERS)
         frame = frame.f_back
-    return "running"
+    return outermost or wrapper or "running"
 
 
 def process_age() -> float:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import signal
+import sys
 import time
 from pathlib import Path
 
@@ -21,8 +22,10 @@ import pytest
 from conftest import PDDLGYM, START_MB, run_sgkit
 from sgkit.bench.cli import report_parser, run_parser
 from sgkit.cli import build_parser
-from sgkit.domains.blocks import generate
-from sgkit.limits import EXIT_MARGIN, LimitReached, bounded, deadline
+from sgkit.domains.blocks import blocks_domain, generate
+from sgkit.grounding import ground
+from sgkit.limits import EXIT_MARGIN, LimitReached, bounded, deadline, phase
+from sgkit.search import search
 from sgkit.pddl.lexer import read_sexpr
 from sgkit.pddl.writer import write_problem
 
@@ -159,6 +162,38 @@ def test_the_deadline_stops_the_lexer_and_names_the_phase():
         with deadline(0.2):
             read_sexpr(text)
     assert time.perf_counter() - start < 2 and stopped.value.bound == "0.2 s"
+
+
+def frame_in(module: str, call):
+    """Call ``call`` from a function whose frame belongs to ``module`` (by ``__name__``)."""
+    namespace = {"__name__": module, "call": call}
+    exec("def inside():\n    return call()", namespace)
+    return namespace["inside"]
+
+
+@pytest.mark.parametrize("stack, expected", [
+    (["sgkit.search.best_first", "sgkit.grounding.successors"], "searching"),
+    (["sgkit.grounding.ground", "sgkit.pddl.model"], "grounding"),
+    (["sgkit.learning.planners", "sgkit.search.lama", "sgkit.heuristics.landmarks"],
+     "searching"),
+    (["sgkit.learning.planners", "sgkit.learning.models"], "learning"),
+    (["sgkit.validate.semantics", "sgkit.grounding.task"], "validating"),
+    (["sgkit.cli"], "running"),
+])
+def test_the_phase_is_the_outermost_pipeline_step(stack, expected):
+    """The search applies operators with the grounding's successor generator: a deadline that
+    rings there is "timeout while searching" (it said "grounding" after 30 s of search)."""
+    call = lambda: phase(sys._getframe())          # noqa: E731
+    for module in reversed(stack):
+        call = frame_in(module, call)
+    assert call() == expected
+
+
+def test_a_search_past_its_deadline_says_searching():
+    task = ground(blocks_domain(), generate(40, seed=1))
+    with pytest.raises(LimitReached, match="timeout while searching"):
+        with deadline(0.5):
+            search(task, "bfs")
 
 
 def test_running_out_of_memory_is_a_limit_reached():
