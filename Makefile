@@ -13,12 +13,14 @@ LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 venv .venv: $(STAMP)
 
-# Reinstall only when pyproject.toml changes. torch first, from TORCH_INDEX (pip prefers
-# what it finds in a local --find-links folder, as on the project's build machine).
+# Reinstall only when pyproject.toml changes. torch first: TORCH_INDEX is an *extra* index,
+# so torch's own dependencies still come from PyPI, and its build (2.13.0+cpu) wins over
+# PyPI's 2.13.0 because a local version label sorts higher (pip prefers what it finds in a
+# local --find-links folder, as on the project's build machine).
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv .venv
 	$(PY) -m pip install --upgrade pip
-	$(PY) -m pip install --index-url $(TORCH_INDEX) "torch==2.13.0"
+	$(PY) -m pip install --extra-index-url $(TORCH_INDEX) "torch==2.13.0"
 	$(PY) -m pip install -e ".[test,peers]"
 	# Compile the relaxed heuristics' loops once now (numba caches them beside the source),
 	# so that no later plan pays the 10-20 s of a first compilation inside its time limit.

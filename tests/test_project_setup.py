@@ -60,7 +60,7 @@ def test_torch_comes_from_the_cpu_index_everywhere():
     cpu = "https://download.pytorch.org/whl/cpu"
     makefile = (ROOT / "Makefile").read_text()
     assert f"TORCH_INDEX ?= {cpu}" in makefile
-    assert '--index-url $(TORCH_INDEX) "torch==2.13.0"' in makefile
+    assert '--extra-index-url $(TORCH_INDEX) "torch==2.13.0"' in makefile
     assert f"- --extra-index-url {cpu}" in (ROOT / "environment.yml").read_text()
 
 
