@@ -107,6 +107,76 @@ def find_landmarks(task: Task, propagation: Propagation | None = None) -> Landma
                          {p: frozenset(q) for p, q in successors.items()})
 
 
+def achieving(task: Task, state: State, needed: set[int], operators: Iterable[Operator]
+              ) -> list[Operator]:
+    """The ``operators`` (applicable in ``state``) that make a landmark of ``needed`` true:
+    h_LM's preferred operators. The landmarks of ``needed`` are false in ``state``, so an
+    operator makes one true exactly when it adds it (adds win over deletes),
+    unconditionally or by an effect whose condition holds. A derived landmark is made true
+    through the axioms, so with derived predicates the successor, closed under them, is
+    what is compared."""
+    if task.axioms:
+        return [op for op in operators if not needed.isdisjoint(task.apply(op, state) - state)]
+    return [op for op in operators
+            if not needed.isdisjoint(op.add)
+            or any(not needed.isdisjoint(effect.add) and effect.pre <= state
+                   and state.isdisjoint(effect.neg_pre) for effect in op.conditional)]
+
+
+class ReachedLandmarks:
+    """LAMA's landmark count, path-dependent (Richter & Westphal 2010, section 3.2).
+
+    LAMA does not infer from a state which landmarks were passed: it remembers. Each search
+    node carries the set of landmarks *reached* on the path that created it, inherited along
+    the transition from its parent ``s`` to ``s'``:
+
+        reached(s') = reached(s) | {l true in s' : every predecessor of l is in reached(s)}
+
+    and the initial state's are the landmarks true in it with no predecessor
+    (``progress(NONE, init)``). A landmark reached stays reached when it is deleted again,
+    unless it is *required again*: a goal false in ``s'``, or false in ``s'`` and
+    greedy-necessarily ordered before a landmark not yet reached (it must be true right
+    before that one first becomes true). h_LM counts the landmarks not reached plus those
+    required again. Sets are Python ints, bit ``i`` standing for ``facts[i]``, so a node's
+    set costs one small integer and the updates are a few bit operations per landmark.
+    """
+
+    NONE = 0
+
+    def __init__(self, graph: LandmarkGraph) -> None:
+        self.graph = graph
+        self.facts = sorted(graph.landmarks)
+        bit = {fact: 1 << i for i, fact in enumerate(self.facts)}
+        self.goal = sum(bit[fact] for fact in graph.goal)
+        predecessors = graph.predecessors()
+        self.predecessors = [sum(bit[p] for p in predecessors[fact]) for fact in self.facts]
+
+    def true_in(self, state: State) -> int:
+        """The landmarks true in ``state``."""
+        return sum(1 << i for i, fact in enumerate(self.facts) if fact in state)
+
+    def progress(self, reached: int, state: State) -> int:
+        """The reached set of ``state``, entered from a parent whose set is ``reached``."""
+        for i, fact in enumerate(self.facts):
+            if fact in state and not self.predecessors[i] & ~reached:
+                reached |= 1 << i
+        return reached
+
+    def needed(self, reached: int, state: State) -> int:
+        """The landmarks h_LM counts in ``state``: not reached, or required again."""
+        false = ~self.true_in(state)
+        required = self.goal
+        for i, predecessors in enumerate(self.predecessors):
+            if not reached >> i & 1:
+                required |= predecessors
+        not_reached = ~reached & ((1 << len(self.facts)) - 1)
+        return not_reached | (reached & false & required)
+
+    def landmarks(self, bits: int) -> set[int]:
+        """The facts of a set of landmarks."""
+        return {fact for i, fact in enumerate(self.facts) if bits >> i & 1}
+
+
 class LandmarkCount(Heuristic):
     """h_LM: the landmarks a state still has to reach (Richter & Westphal 2010), counted
     from the state alone (see the module docstring)."""
@@ -147,23 +217,7 @@ class LandmarkCount(Heuristic):
         needed = self._needed_unless_dead_end(state)
         if needed is None:
             return math.inf, []
-        return float(len(needed)), self.achieving(state, needed, self.task.applicable(state))
-
-    def achieving(self, state: State, needed: set[int], operators: Iterable[Operator]
-                  ) -> list[Operator]:
-        """The ``operators`` (applicable in ``state``) that make a landmark of ``needed``
-        true: h_LM's preferred operators. The landmarks of ``needed`` are false in
-        ``state``, so an operator makes one true exactly when it adds it (adds win over
-        deletes), unconditionally or by an effect whose condition holds. A derived
-        landmark is made true through the axioms, so with derived predicates the
-        successor, closed under them, is what is compared."""
-        if self.task.axioms:
-            return [op for op in operators
-                    if not needed.isdisjoint(self.task.apply(op, state) - state)]
-        return [op for op in operators
-                if not needed.isdisjoint(op.add)
-                or any(not needed.isdisjoint(effect.add) and effect.pre <= state
-                       and state.isdisjoint(effect.neg_pre) for effect in op.conditional)]
+        return float(len(needed)), achieving(self.task, state, needed, self.task.applicable(state))
 
     def _needed_unless_dead_end(self, state: State) -> set[int] | None:
         cost, _, _ = self.propagation.explore(state, additive=False)

@@ -41,8 +41,9 @@ from __future__ import annotations
 import dataclasses
 from math import inf
 
+from ..grounding.negation import with_negation_twins
 from ..grounding.task import Operator, Task
-from ..heuristics.landmarks import LandmarkCount
+from ..heuristics.landmarks import ReachedLandmarks, achieving, find_landmarks
 from ..heuristics.relaxation import HFF
 from .best_first import pop_new_state, queue_successors
 from .common import SearchStats, extract_plan
@@ -68,34 +69,41 @@ def lama(task: Task, budget: Budget | None = None, boost: int = 1000,
     docstring). Complete on finite state spaces."""
     budget = budget or Budget()
     stats = SearchStats()
-    parents = {task.init: None}
     if task.is_goal(task.init):
         return stats.result("solved", [])
-    unit, original = unit_cost(task)
-    ff, landmarks = HFF(unit), LandmarkCount(task)
+    compiled, original = with_negation_twins(task)
+    unit, to_compiled = unit_cost(compiled)
+    ff = HFF(unit)
+    landmarks = ReachedLandmarks(find_landmarks(compiled, ff.propagation))
+    reached = {compiled.init: landmarks.progress(ReachedLandmarks.NONE, compiled.init)}
+    parents = {compiled.init: None}
     frontier = AlternatingOpenList(boost, keys=2)
     best = [inf, inf]
-    state = task.init
+    state = compiled.init
     while True:
         # `state` is new and not a goal: evaluate it, then queue its successors.
         h_ff, ff_preferred = ff.evaluate(state)
         stats.evaluated += 1
         if h_ff < inf:
-            needed = landmarks.needed(state)
-            values = (h_ff, float(len(needed)))
+            needed = landmarks.needed(reached[state], state)
+            values = (h_ff, float(needed.bit_count()))
             if any(value < best_value for value, best_value in zip(values, best)):
                 best = [min(pair) for pair in zip(values, best)]
                 frontier.boost_preferred()
             if reason := budget.exceeded(stats.expanded):
                 return stats.result(reason)
             stats.expanded += 1
-            applicable = list(task.applicable(state))
-            preferred = {original[id(op)] for op in ff_preferred}
+            applicable = list(compiled.applicable(state))
+            preferred = {to_compiled[id(op)] for op in ff_preferred}
             if landmark_preferred:
-                preferred.update(landmarks.achieving(state, needed, applicable))
+                preferred.update(achieving(compiled, state, landmarks.landmarks(needed),
+                                           applicable))
             queue_successors(frontier, stats, values, state, applicable, preferred)
-        state = pop_new_state(task, frontier, parents)
+        state = pop_new_state(compiled, frontier, parents)
         if state is None:
             return stats.result("unsolvable")
-        if task.is_goal(state):
-            return stats.result("solved", extract_plan(parents, state))
+        if compiled.is_goal(state):
+            plan = extract_plan(parents, state)
+            return stats.result("solved", [original[id(op)] for op in plan])
+        parent, _ = parents[state]
+        reached[state] = landmarks.progress(reached[parent], state)

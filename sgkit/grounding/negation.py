@@ -1,0 +1,59 @@
+"""Negative conditions made visible to the delete relaxation: a positive twin per fact.
+
+The relaxed heuristics and the landmark finder drop negative preconditions (thesis 2.3;
+:mod:`~sgkit.heuristics.relaxation`). That is sound but can be badly uninformed: in
+Taskography a robot picks an item up only when ``(not (holdsany robot))``, so the relaxed
+robot carries every item at once, and no relaxed plan ever puts one down. Fast Downward
+does not suffer from this, because its translator turns a binary fact into a two-valued
+variable (Helmert, "Concise finite-domain representations for PDDL planning tasks", AIJ
+2009): "holdsany is false" is a value like any other, which relaxed plans must achieve
+and landmarks can name (LAMA's ``NegatedAtom holdsany(robot)``).
+
+:func:`with_negation_twins` does the same in sgkit's terms: every non-derived fact ``f``
+that some operator, effect or the goal needs false gets a twin ``(not f)``, true exactly
+when ``f`` is false. The twin is initially true iff ``f`` is not; an effect that adds ``f``
+deletes the twin, one that deletes ``f`` (and does not add it) adds the twin, and every
+condition "``f`` false" also asks for the twin. The negative conditions themselves are
+kept, so the compiled task has exactly the original's plans; only what the relaxation
+sees changes. (Derived facts already have twins, made by the grounder's axioms.)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from .task import ConditionalEffect, Operator, Task
+
+
+def with_negation_twins(task: Task) -> tuple[Task, dict[int, Operator]]:
+    """``task`` with a twin fact per negatively-needed fact (see above), and the map from
+    the copy's operators (by ``id``) back to the task's own."""
+    needed_false = set(task.goal_neg)
+    for op in task.operators:
+        needed_false |= op.neg_pre
+        for effect in op.conditional:
+            needed_false |= effect.neg_pre
+    needed_false -= task.derived
+    if not needed_false:
+        return task, {id(op): op for op in task.operators}
+    twin = {fact: len(task.facts) + i for i, fact in enumerate(sorted(needed_false))}
+    facts = task.facts + [f"(not {task.facts[fact]})" for fact in sorted(needed_false)]
+
+    def twins(facts_: frozenset[int]) -> frozenset[int]:
+        return frozenset(twin[f] for f in facts_ if f in twin)
+
+    def effect(e: ConditionalEffect) -> ConditionalEffect:
+        return dataclasses.replace(e, pre=e.pre | twins(e.neg_pre),
+                                   add=e.add | twins(e.delete - e.add),
+                                   delete=e.delete | twins(e.add))
+
+    copies = [dataclasses.replace(op, pre=op.pre | twins(op.neg_pre),
+                                  add=op.add | twins(op.delete - op.add),
+                                  delete=op.delete | twins(op.add),
+                                  conditional=tuple(map(effect, op.conditional)))
+              for op in task.operators]
+    init = task.init | {twin[f] for f in needed_false - task.init}
+    compiled = dataclasses.replace(task, facts=facts, init=frozenset(init),
+                                   goal=task.goal | twins(task.goal_neg), operators=copies,
+                                   statistics=dict(task.statistics))
+    return compiled, {id(copy): op for copy, op in zip(copies, task.operators)}
