@@ -55,7 +55,8 @@ def problems(blocks_folder: Path, per_domain: int) -> list[tuple[str, Path, Path
         for number in range(30, 30 + per_domain):
             problem = folder / "train" / f"problem{number}.pddl"
             if problem.is_file():
-                cases.append((f"{folder.name} {problem.stem}", folder / "domain.pddl", problem))
+                cases.append((f"{folder.name} {problem.stem}", folder / "domain.pddl",
+                              problem))
     for folder in sorted(p for p in IPC.iterdir() if p.is_dir()):
         problem = next(p for p in sorted(folder.glob("*.pddl")) if p.name != "domain.pddl")
         cases.append((f"{folder.name} {problem.stem}", folder / "domain.pddl", problem))
@@ -111,7 +112,8 @@ def main() -> int:
         "# sgkit's LAMA against Fast Downward's lama-first",
         "",
         f"`python benchmarks/lama_fidelity.py --timeout {args.timeout:g} --per-domain "
-        f"{args.per_domain} --planners {args.planners}`, {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {machine()}, "
+        f"{args.per_domain} --planners {args.planners}`, "
+        f"{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {machine()}, "
         f"load average {load_before} before and {load_average()} after: **loaded** (a "
         "machine shared with other jobs, so times include waiting for a core; expansions "
         "do not depend on the load).",

@@ -1,5 +1,7 @@
-"""LAMA's first search: the four-queue open list, unit costs for the heuristics, and plans
-with the task's own operators (sgkit.search.lama, sgkit.search.open_list)."""
+"""LAMA's first search: the four-queue open list, unit costs for the heuristics, positive
+twins of negative conditions, the path-dependent reached landmarks, and plans with the
+task's own operators (sgkit.search.lama, sgkit.search.open_list, sgkit.grounding.negation,
+sgkit.heuristics.landmarks)."""
 
 from __future__ import annotations
 
@@ -11,7 +13,9 @@ import pytest
 
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.grounding import ground
-from sgkit.heuristics.landmarks import LandmarkCount
+from sgkit.grounding.negation import with_negation_twins
+from sgkit.heuristics.landmarks import (LandmarkCount, LandmarkGraph, ReachedLandmarks,
+                                        achieving)
 from sgkit.search import Budget, lama, search
 from sgkit.search.lama import unit_cost
 from sgkit.search.open_list import AlternatingOpenList
@@ -118,7 +122,7 @@ def test_landmark_preferred_operators_are_those_that_reach_a_counted_landmark(pd
             needed = landmarks.needed(state)
             expected = [op for op in applicable
                         if not needed.isdisjoint(op.apply(state) - state)]
-            assert landmarks.achieving(state, needed, applicable) == expected, name
+            assert achieving(task, state, needed, applicable) == expected, name
             checked += bool(expected)
             state = rng.choice(applicable).apply(state)
     assert checked > 50
@@ -126,9 +130,63 @@ def test_landmark_preferred_operators_are_those_that_reach_a_counted_landmark(pd
 
 def test_landmark_preferred_operators_cost_expansions_on_blocks():
     """Why ``lama`` prefers h_FF's operators only, as Fast Downward's lama-first does: on
-    20 blocks the landmark count's preferred operators multiply the expansions (112 against
-    434 when measured)."""
+    20 blocks the landmark count's preferred operators multiply the expansions (117 against
+    334 when measured; Fast Downward's lama-first expands 136)."""
     task = ground(blocks_domain(), generate(20, 20, 0))
     ff_only, both = lama(task), lama(task, landmark_preferred=True)
     assert ff_only.solved and both.solved
     assert 2 * ff_only.expanded < both.expanded
+
+
+def test_reached_landmarks_stay_reached_unless_required_again():
+    """A hand-made chain p ->gn q ->gn g, g the goal (facts 0, 1, 2): say p = (holding a),
+    q = (on a b), g = (on b c)... any three facts ordered so. The reached set follows the
+    path, not the state."""
+    p, q, g = 0, 1, 2
+    graph = LandmarkGraph(frozenset({p, q, g}), frozenset({g}),
+                          {p: frozenset({q}), q: frozenset({g}), g: frozenset()})
+    landmarks = ReachedLandmarks(graph)
+    bits = landmarks.landmarks
+    start = landmarks.progress(ReachedLandmarks.NONE, frozenset())
+    assert bits(start) == set() and bits(landmarks.needed(start, frozenset())) == {p, q, g}
+    # q true before p was reached is not reached: its predecessor p is not.
+    assert bits(landmarks.progress(start, frozenset({q}))) == set()
+    after_p = landmarks.progress(start, frozenset({p}))
+    assert bits(after_p) == {p} and bits(landmarks.needed(after_p, frozenset({p}))) == {q, g}
+    # p deleted again: still reached, but required again, since q (after it) is not reached.
+    lost_p = landmarks.progress(after_p, frozenset())
+    assert bits(lost_p) == {p} and bits(landmarks.needed(lost_p, frozenset())) == {p, q, g}
+    # Once q is reached, p may stay false: it has served its purpose.
+    after_q = landmarks.progress(lost_p, frozenset({q}))
+    assert bits(after_q) == {p, q}
+    assert bits(landmarks.needed(after_q, frozenset())) == {q, g}   # q lost, g's predecessor
+    # The goal reached and lost again is counted again, being a goal.
+    done = landmarks.progress(after_q, frozenset({q, g}))
+    assert bits(done) == {p, q, g} and landmarks.needed(done, frozenset({q, g})) == 0
+    assert bits(landmarks.needed(done, frozenset({q}))) == {g}
+
+
+def test_negation_twins_are_true_exactly_when_their_fact_is_false(pddlgym_dir):
+    """On random walks, the compiled task applies the same operators as the task, each
+    twin holds exactly when its fact does not, and the facts of the task are the same."""
+    rng = random.Random(5)
+    twinned = 0
+    for name, task in tasks(pddlgym_dir):
+        compiled, original = with_negation_twins(task)
+        twins = {compiled.facts.index(f"(not {task.facts[fact]})"): fact
+                 for fact in range(len(task.facts))
+                 if f"(not {task.facts[fact]})" in compiled.facts[len(task.facts):]}
+        twinned += len(twins)
+        state, mirror = task.init, compiled.init
+        for _ in range(40):
+            assert mirror & set(range(len(task.facts))) == state, name
+            assert all((twin in mirror) == (fact not in state) for twin, fact in twins.items())
+            applicable = list(compiled.applicable(mirror))
+            assert ({id(original[id(op)]) for op in applicable}
+                    == {id(op) for op in task.applicable(state)})
+            if not applicable:
+                break
+            op = rng.choice(applicable)
+            state, mirror = task.apply(original[id(op)], state), compiled.apply(op, mirror)
+    assert twinned > 10
+

@@ -20,21 +20,30 @@ step is one relaxed exploration run to the end with that one fact forbidden
 achievers with the effect's condition added to the precondition; negative preconditions are ignored
 (which only makes the reachable set larger, so no false landmark can come of it).
 
-**Counting, from the state alone.** LAMA counts the landmarks not yet *accepted* along the
-path that reached a state, which needs the path. sgkit's heuristics see only the state,
-so acceptance is inferred from the orderings instead: p ->gn q means p was true right
-before q first became true, on every path from the initial state. So a landmark is
-*accepted* in a state if it, or any landmark ordered after it (transitively), is true
-there. The value counts the landmarks false in the state that are either not accepted,
-or still *required*: goals, and greedy-necessary predecessors of a landmark that is not
-accepted (as LAMA does). This is an honest approximation: a landmark that was true and
-lost, with nothing after it true yet, is counted again, and one whose successor happens
-to be true is taken as reached. At a goal state every landmark is accepted and the value
-is 0. The count is not admissible (a single action can reach several landmarks).
+**Counting along the path** (:class:`ReachedLandmarks`, what LAMA's search uses; Richter
+& Westphal 2010, section 3.2). LAMA counts the landmarks not yet *reached* on the path
+to a state: a landmark is reached once it is true and all its predecessors in the graph
+were reached one step before. A reached landmark is counted again only if it is
+*required again*: a goal that is false, or a false landmark greedy-necessarily ordered
+before one not reached yet. The set needs the path, so the search keeps it per state
+(:mod:`~sgkit.search.lama`).
 
-**Dead ends** are recognised as the delete relaxation does: ``math.inf`` when some goal
-fact is relaxed-unreachable from the state. (An unreachable non-goal landmark proves
-nothing from the state alone: it may already have served its purpose.)
+**Counting from the state alone** (:class:`LandmarkCount`, the ``lmcount`` heuristic of
+the other searches, which give a heuristic only the state). Acceptance is inferred from
+the orderings instead: p ->gn q means p was true right before q first became true, on
+every path from the initial state. So a landmark is *accepted* in a state if it, or any
+landmark ordered after it (transitively), is true there. The value counts the landmarks
+false in the state that are either not accepted, or still *required*: goals, and
+greedy-necessary predecessors of a landmark that is not accepted (as LAMA does). This is
+an honest approximation: a landmark that was true and lost, with nothing after it true
+yet, is counted again, and one whose successor happens to be true is taken as reached.
+At a goal state every landmark is accepted and the value is 0. Neither count is
+admissible (a single action can reach several landmarks).
+
+**Dead ends** (of :class:`LandmarkCount`) are recognised as the delete relaxation does:
+``math.inf`` when some goal fact is relaxed-unreachable from the state. (An unreachable
+non-goal landmark proves nothing from the state alone: it may already have served its
+purpose.)
 
 **Preferred operators**: the applicable operators that make a counted landmark true.
 """
@@ -217,7 +226,8 @@ class LandmarkCount(Heuristic):
         needed = self._needed_unless_dead_end(state)
         if needed is None:
             return math.inf, []
-        return float(len(needed)), achieving(self.task, state, needed, self.task.applicable(state))
+        applicable = self.task.applicable(state)
+        return float(len(needed)), achieving(self.task, state, needed, applicable)
 
     def _needed_unless_dead_end(self, state: State) -> set[int] | None:
         cost, _, _ = self.propagation.explore(state, additive=False)

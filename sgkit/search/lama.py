@@ -25,15 +25,34 @@ looks close to a cost-based h_FF). Later iterations of LAMA then search for chea
 which sgkit does not do. So here h_FF runs on a unit-cost copy of a task with costs; plans
 are returned with the task's own operators, and so with their real costs.
 
+**The landmark count remembers the path** (Richter & Westphal 2010, section 3.2): each
+state carries the set of landmarks *reached* on the path that first created it, kept in
+``reached`` beside ``parents`` and inherited from the parent along the transition
+(:class:`~sgkit.heuristics.landmarks.ReachedLandmarks`). Lazy search builds a state when
+its entry is popped, so that is when its set is computed, from ``(parent, op)``; later
+paths to the same state are duplicates and change nothing (``reopen_closed=false``, as
+in Fast Downward's lazy search). The state-based count
+:class:`~sgkit.heuristics.landmarks.LandmarkCount` remains the ``lmcount`` heuristic of
+the other searches, which hand a heuristic states, not paths.
+
+**Negative conditions are made visible.** Fast Downward's translator turns every fact
+into a variable, so "``(holdsany robot)`` is false" is a value that relaxed plans must
+achieve and that can be a landmark; sgkit's relaxation drops negative preconditions. So
+the search runs on :func:`~sgkit.grounding.negation.with_negation_twins` of the task,
+where each such fact has a positive twin; plans are mapped back to the task's operators.
+Measured on Taskography ``taskographyv2medium10/train/problem30`` (the robot may hold one
+item at a time): 24,281 expansions without the twins, 1,089 with them (Fast Downward's
+lama-first: 979). The twins are what matter there: with them, the state-based count
+expands 973, the path-dependent one 1,089 (``benchmarks/lama_fidelity.md`` compares more
+problems).
+
 **Preferred operators of h_FF only, by default**, as in Fast Downward's ``lama-first``
 (``landmark_sum(..., pref=false)``). Measured on Blocks with 20 blocks (seed 0), the
-landmark count's preferred operators raise expansions from 112 to 434: sgkit's count
-infers reached landmarks from the state alone (:mod:`~sgkit.heuristics.landmarks`), and
-its preferred operators keep grabbing blocks whose landmark is already behind them
-(``tests/test_lama.py`` checks the comparison).
+landmark count's preferred operators raise expansions from 117 to 334 (Fast Downward's
+lama-first: 136; ``tests/test_lama.py`` checks the comparison).
 
-**Dead ends** are those of h_FF (a goal fact relaxed-unreachable), which is the same test
-the landmark count makes, so the landmark count is asked only about live states.
+**Dead ends** are those of h_FF (a goal fact relaxed-unreachable); the landmark count
+makes no exploration of its own, so a state costs one relaxed exploration, h_FF's.
 """
 
 from __future__ import annotations
