@@ -17,7 +17,8 @@ reported as ``INVALID``, not solved. Times are each planner's own report (Fast D
 clock. Writes ``benchmarks/lama_fidelity.md``:
 
     .venv/bin/python benchmarks/lama_fidelity.py [--timeout 60] [--per-domain 2]
-        [--planners fd-lama-first,sgkit-lama,classic] [--out benchmarks/lama_fidelity.md]
+        [--planners fd-lama-first,sgkit-lama,classic] [--only NAME]
+        [--out benchmarks/lama_fidelity.md]
 """
 
 from __future__ import annotations
@@ -98,6 +99,8 @@ def main() -> int:
                         help="Taskography problems per domain, from problem30 on")
     parser.add_argument("--planners", default=",".join(p.name for p in PLANNERS_COMPARED),
                         help="comma-separated, of those above (default: all three)")
+    parser.add_argument("--only", default="",
+                        help="run only the problems whose name contains this (e.g. blocks)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "lama_fidelity.md")
     args = parser.parse_args()
     compared = [p for p in PLANNERS_COMPARED if p.name in args.planners.split(",")]
@@ -105,6 +108,8 @@ def main() -> int:
     rows = []
     with tempfile.TemporaryDirectory(prefix="sgkit-blocks-") as blocks_folder:
         for name, domain, problem in problems(Path(blocks_folder), args.per_domain):
+            if args.only not in name:
+                continue
             rows.append([name] + [measure(planner, domain, problem, args.timeout)
                                   for planner in compared])
             print(" | ".join(rows[-1]), flush=True)
@@ -112,7 +117,8 @@ def main() -> int:
         "# sgkit's LAMA against Fast Downward's lama-first",
         "",
         f"`python benchmarks/lama_fidelity.py --timeout {args.timeout:g} --per-domain "
-        f"{args.per_domain} --planners {args.planners}`, "
+        f"{args.per_domain} --planners {args.planners}"
+        f"{f' --only {args.only}' if args.only else ''}`, "
         f"{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {machine()}, "
         f"load average {load_before} before and {load_average()} after: **loaded** (a "
         "machine shared with other jobs, so times include waiting for a core; expansions "
