@@ -153,7 +153,6 @@ class ReachedLandmarks:
     NONE = 0
 
     def __init__(self, graph: LandmarkGraph) -> None:
-        self.graph = graph
         self.facts = sorted(graph.landmarks)
         bit = {fact: 1 << i for i, fact in enumerate(self.facts)}
         self.goal = sum(bit[fact] for fact in graph.goal)
