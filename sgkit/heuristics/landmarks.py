@@ -20,21 +20,30 @@ step is one relaxed exploration run to the end with that one fact forbidden
 achievers with the effect's condition added to the precondition; negative preconditions are ignored
 (which only makes the reachable set larger, so no false landmark can come of it).
 
-**Counting, from the state alone.** LAMA counts the landmarks not yet *accepted* along the
-path that reached a state, which needs the path. sgkit's heuristics see only the state,
-so acceptance is inferred from the orderings instead: p ->gn q means p was true right
-before q first became true, on every path from the initial state. So a landmark is
-*accepted* in a state if it, or any landmark ordered after it (transitively), is true
-there. The value counts the landmarks false in the state that are either not accepted,
-or still *required*: goals, and greedy-necessary predecessors of a landmark that is not
-accepted (as LAMA does). This is an honest approximation: a landmark that was true and
-lost, with nothing after it true yet, is counted again, and one whose successor happens
-to be true is taken as reached. At a goal state every landmark is accepted and the value
-is 0. The count is not admissible (a single action can reach several landmarks).
+**Counting along the path** (:class:`ReachedLandmarks`, what LAMA's search uses; Richter
+& Westphal 2010, section 3.2). LAMA counts the landmarks not yet *reached* on the path
+to a state: a landmark is reached once it is true and all its predecessors in the graph
+were reached one step before. A reached landmark is counted again only if it is
+*required again*: a goal that is false, or a false landmark greedy-necessarily ordered
+before one not reached yet. The set needs the path, so the search keeps it per state
+(:mod:`~sgkit.search.lama`).
 
-**Dead ends** are recognised as the delete relaxation does: ``math.inf`` when some goal
-fact is relaxed-unreachable from the state. (An unreachable non-goal landmark proves
-nothing from the state alone: it may already have served its purpose.)
+**Counting from the state alone** (:class:`LandmarkCount`, the ``lmcount`` heuristic of
+the other searches, which give a heuristic only the state). Acceptance is inferred from
+the orderings instead: p ->gn q means p was true right before q first became true, on
+every path from the initial state. So a landmark is *accepted* in a state if it, or any
+landmark ordered after it (transitively), is true there. The value counts the landmarks
+false in the state that are either not accepted, or still *required*: goals, and
+greedy-necessary predecessors of a landmark that is not accepted (as LAMA does). This is
+an honest approximation: a landmark that was true and lost, with nothing after it true
+yet, is counted again, and one whose successor happens to be true is taken as reached.
+At a goal state every landmark is accepted and the value is 0. Neither count is
+admissible (a single action can reach several landmarks).
+
+**Dead ends** (of :class:`LandmarkCount`) are recognised as the delete relaxation does:
+``math.inf`` when some goal fact is relaxed-unreachable from the state. (An unreachable
+non-goal landmark proves nothing from the state alone: it may already have served its
+purpose.)
 
 **Preferred operators**: the applicable operators that make a counted landmark true.
 """
@@ -107,6 +116,75 @@ def find_landmarks(task: Task, propagation: Propagation | None = None) -> Landma
                          {p: frozenset(q) for p, q in successors.items()})
 
 
+def achieving(task: Task, state: State, needed: set[int], operators: Iterable[Operator]
+              ) -> list[Operator]:
+    """The ``operators`` (applicable in ``state``) that make a landmark of ``needed`` true:
+    h_LM's preferred operators. The landmarks of ``needed`` are false in ``state``, so an
+    operator makes one true exactly when it adds it (adds win over deletes),
+    unconditionally or by an effect whose condition holds. A derived landmark is made true
+    through the axioms, so with derived predicates the successor, closed under them, is
+    what is compared."""
+    if task.axioms:
+        return [op for op in operators if not needed.isdisjoint(task.apply(op, state) - state)]
+    return [op for op in operators
+            if not needed.isdisjoint(op.add)
+            or any(not needed.isdisjoint(effect.add) and effect.pre <= state
+                   and state.isdisjoint(effect.neg_pre) for effect in op.conditional)]
+
+
+class ReachedLandmarks:
+    """LAMA's landmark count, path-dependent (Richter & Westphal 2010, section 3.2).
+
+    LAMA does not infer from a state which landmarks were passed: it remembers. Each search
+    node carries the set of landmarks *reached* on the path that created it, inherited along
+    the transition from its parent ``s`` to ``s'``:
+
+        reached(s') = reached(s) | {l true in s' : every predecessor of l is in reached(s)}
+
+    and the initial state's are the landmarks true in it with no predecessor
+    (``progress(NONE, init)``). A landmark reached stays reached when it is deleted again,
+    unless it is *required again*: a goal false in ``s'``, or false in ``s'`` and
+    greedy-necessarily ordered before a landmark not yet reached (it must be true right
+    before that one first becomes true). h_LM counts the landmarks not reached plus those
+    required again. Sets are Python ints, bit ``i`` standing for ``facts[i]``, so a node's
+    set costs one small integer and the updates are a few bit operations per landmark.
+    """
+
+    NONE = 0
+
+    def __init__(self, graph: LandmarkGraph) -> None:
+        self.facts = sorted(graph.landmarks)
+        bit = {fact: 1 << i for i, fact in enumerate(self.facts)}
+        self.goal = sum(bit[fact] for fact in graph.goal)
+        predecessors = graph.predecessors()
+        self.predecessors = [sum(bit[p] for p in predecessors[fact]) for fact in self.facts]
+
+    def true_in(self, state: State) -> int:
+        """The landmarks true in ``state``."""
+        return sum(1 << i for i, fact in enumerate(self.facts) if fact in state)
+
+    def progress(self, reached: int, state: State) -> int:
+        """The reached set of ``state``, entered from a parent whose set is ``reached``."""
+        for i, fact in enumerate(self.facts):
+            if fact in state and not self.predecessors[i] & ~reached:
+                reached |= 1 << i
+        return reached
+
+    def needed(self, reached: int, state: State) -> int:
+        """The landmarks h_LM counts in ``state``: not reached, or required again."""
+        false = ~self.true_in(state)
+        required = self.goal
+        for i, predecessors in enumerate(self.predecessors):
+            if not reached >> i & 1:
+                required |= predecessors
+        not_reached = ~reached & ((1 << len(self.facts)) - 1)
+        return not_reached | (reached & false & required)
+
+    def landmarks(self, bits: int) -> set[int]:
+        """The facts of a set of landmarks."""
+        return {fact for i, fact in enumerate(self.facts) if bits >> i & 1}
+
+
 class LandmarkCount(Heuristic):
     """h_LM: the landmarks a state still has to reach (Richter & Westphal 2010), counted
     from the state alone (see the module docstring)."""
@@ -147,23 +225,8 @@ class LandmarkCount(Heuristic):
         needed = self._needed_unless_dead_end(state)
         if needed is None:
             return math.inf, []
-        return float(len(needed)), self.achieving(state, needed, self.task.applicable(state))
-
-    def achieving(self, state: State, needed: set[int], operators: Iterable[Operator]
-                  ) -> list[Operator]:
-        """The ``operators`` (applicable in ``state``) that make a landmark of ``needed``
-        true: h_LM's preferred operators. The landmarks of ``needed`` are false in
-        ``state``, so an operator makes one true exactly when it adds it (adds win over
-        deletes), unconditionally or by an effect whose condition holds. A derived
-        landmark is made true through the axioms, so with derived predicates the
-        successor, closed under them, is what is compared."""
-        if self.task.axioms:
-            return [op for op in operators
-                    if not needed.isdisjoint(self.task.apply(op, state) - state)]
-        return [op for op in operators
-                if not needed.isdisjoint(op.add)
-                or any(not needed.isdisjoint(effect.add) and effect.pre <= state
-                       and state.isdisjoint(effect.neg_pre) for effect in op.conditional)]
+        applicable = self.task.applicable(state)
+        return float(len(needed)), achieving(self.task, state, needed, applicable)
 
     def _needed_unless_dead_end(self, state: State) -> set[int] | None:
         cost, _, _ = self.propagation.explore(state, additive=False)
