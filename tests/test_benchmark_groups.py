@@ -1,28 +1,22 @@
 """benchmarks/planner_speed.py's problem groups (issue 12): --groups, both Taskography
-layouts, and the per-problem comparison with lama-first. No planner runs here."""
+layouts (:mod:`sgkit.bench.speed`), and the per-problem comparison with lama-first. No
+planner runs here."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
 
+from sgkit.bench.speed import TASKOGRAPHY, SetupError, SpeedRun, lama_first_row
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.pddl import write_domain, write_problem
 
-SCRIPT = Path(__file__).resolve().parent.parent / "benchmarks" / "planner_speed.py"
-
 
 @pytest.fixture(scope="module")
-def speed():
-    spec = importlib.util.spec_from_file_location("planner_speed", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module             # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    yield module
-    del sys.modules[spec.name]
+def speed(benchmark_script):
+    """The script, for its options and the problems it picks."""
+    return benchmark_script("planner_speed")
 
 
 def fill(root: Path, names: tuple[str, ...], data_layout: bool) -> None:
@@ -38,20 +32,20 @@ def fill(root: Path, names: tuple[str, ...], data_layout: bool) -> None:
 
 @pytest.mark.parametrize("data_layout", [True, False])
 def test_taskography_groups_read_either_layout(speed, tmp_path, data_layout):
-    fill(tmp_path / "tg", speed.TASKOGRAPHY, data_layout)
+    fill(tmp_path / "tg", TASKOGRAPHY, data_layout)
     args = speed.parse_arguments(["--groups", "taskography,blocks-20", "--seeds", "1",
                                   "--limit", "2", "--taskography", str(tmp_path / "tg"),
                                   "--out", str(tmp_path / "out")])
     benchmarks = speed.chosen_benchmarks(args)
     assert [(b.group, b.name) for b in benchmarks] == [("blocks-20", "blocks-20-0")] + [
-        (name, f"problem{i}") for name in speed.TASKOGRAPHY for i in range(2)]
+        (name, f"problem{i}") for name in TASKOGRAPHY for i in range(2)]
     assert all(b.problem.is_file() and b.domain.is_file() for b in benchmarks)
 
 
 def test_missing_taskography_folder_is_a_setup_error(speed, tmp_path):
     args = speed.parse_arguments(["--groups", "taskographyv2tiny10", "--taskography",
                                   str(tmp_path), "--out", str(tmp_path / "out")])
-    with pytest.raises(speed.SetupError, match="taskographyv2tiny10 not found"):
+    with pytest.raises(SetupError, match="taskographyv2tiny10 not found"):
         speed.chosen_benchmarks(args)
 
 
@@ -64,15 +58,15 @@ def test_default_groups_are_the_earlier_ones_and_unknown_groups_are_refused(spee
     assert "unknown group(s) sokoban" in capsys.readouterr().err
 
 
-def test_the_lama_first_target_is_per_problem(speed):
+def test_the_lama_first_target_is_per_problem():
     def run(planner, problem, status, seconds):
-        return speed.Run(planner, "g", problem, status, seconds)
+        return SpeedRun(planner, "g", problem, status, seconds)
     runs = [run("sgkit", "a", "solved", 1.0), run("fd-lama-first", "a", "solved", 2.0),
             run("sgkit", "b", "solved", 3.0), run("fd-lama-first", "b", "timeout", 30.0),
             run("sgkit", "c", "timeout", 30.0), run("fd-lama-first", "c", "timeout", 30.0)]
-    row = speed.lama_first_row("g", "sgkit", runs)
+    row = lama_first_row("g", "sgkit", runs)
     assert (row["solved"], row["lama-first solved"], row["both solved"]) == ("2/3", "1/3", "1")
     assert (row["slower than lama-first on"], row["target"]) == ("0", "met")
     runs[0] = run("sgkit", "a", "solved", 2.5)           # slower on a problem both solve
-    assert speed.lama_first_row("g", "sgkit", runs)["target"] == "missed"
-    assert speed.lama_first_row("g", "sgkit-lama", runs) is None
+    assert lama_first_row("g", "sgkit", runs)["target"] == "missed"
+    assert lama_first_row("g", "sgkit-lama", runs) is None

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 
+from sgkit.bench.speed import ratio
+
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "benchmarks" / "planner_speed.py"
 PLANNERS = ["sgkit", "sgkit-gbfs", "pyperplan", "fd-ff", "fd-lama-first"]
@@ -87,8 +89,7 @@ def test_missing_test_data_exits_with_setup_hint(tmp_path, monkeypatch, capsys,
     assert "run `make venv`" in capsys.readouterr().err
 
 
-def test_ratios_turn_timeouts_into_bounds(benchmark_script):
-    ratio = benchmark_script("planner_speed").ratio
+def test_ratios_turn_timeouts_into_bounds():
     assert ratio(3.0, 1.5, 60, 60) == "2.0x"
     assert ratio(math.inf, 2.0, 30, 60) == "> 15.0x"
     assert ratio(3.0, math.inf, 60, 60) == "< 0.05x"

@@ -71,13 +71,22 @@ class Finished:
 class Answer:
     """What a planner said: ``reason`` is ``solved``, ``unsolvable`` (proven), ``failed``
     (gave up without proof), ``timeout``, ``memory`` or ``crash``; ``plan`` is its plan text
-    (unchecked: the runner validates it) and ``time`` the planning time it reports itself."""
+    (unchecked: the runner validates it) and ``time`` the planning time it reports itself.
+
+    The last four fields are the search statistics a speed comparison reads
+    (:mod:`.speed`), where the planner reports them: states evaluated, the time before the
+    search (sgkit's grounding, Fast Downward's translator, pyperplan's parsing and
+    grounding), the search alone, and the number of ground operators."""
 
     reason: str
     plan: str | None = None
     time: float | None = None
     expansions: int | None = None
     note: str = ""
+    evaluated: int | None = None
+    prep_time: float | None = None
+    search_time: float | None = None
+    ground_operators: int | None = None
 
 
 @dataclass(frozen=True)
@@ -137,6 +146,25 @@ def last_number(pattern: str, text: str, kind: type = int) -> int | float | None
     return kind(found[-1]) if found else None
 
 
+def log_seconds(event: str, log: str) -> float | None:
+    """The time of day of a Python-logging line ``... INFO <event>`` (pyperplan's), in
+    seconds: its millisecond time stamp."""
+    match = re.search(r"(\d\d):(\d\d):(\d\d),(\d{3}) INFO\s+" + event, log)
+    if match is None:
+        return None
+    h, m, s, ms = map(int, match.groups())
+    return 3600 * h + 60 * m + s + ms / 1000
+
+
+def sgkit_program() -> list[str]:
+    """How to start sgkit's command line: the ``sgkit`` console script beside this Python
+    when it is installed, else ``python -m sgkit.cli``. Python never caches the bytecode of
+    a ``-m`` main module, so that form compiles the 600-line ``cli.py`` on every start
+    (tens of milliseconds, a quarter of a small problem's whole run)."""
+    script = Path(sys.executable).with_name("sgkit")
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "sgkit.cli"]
+
+
 # --- sgkit ---------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
@@ -147,8 +175,8 @@ class Sgkit(Planner):
     heuristic: str = "ff"
 
     def command(self, domain: Path, problem: Path) -> list[str]:
-        return [sys.executable, "-m", "sgkit.cli", "plan", str(domain), str(problem),
-                "--json", "--search", self.search, "--heuristic", self.heuristic]
+        return [*sgkit_program(), "plan", str(domain), str(problem), "--json", "--search",
+                self.search, "--heuristic", self.heuristic]
 
     def answer(self, done: Finished) -> Answer:
         if done.code not in (0, 1):
@@ -159,7 +187,8 @@ class Sgkit(Planner):
             return failure(done)
         return Answer(result["reason"] if result["reason"] != "node-limit" else "failed",
                       "\n".join(result["plan"]) if result["solved"] else None,
-                      result["time"], result["expanded"])
+                      result["time"], result["expanded"], evaluated=result["evaluated"],
+                      prep_time=result["ground_time"], search_time=result["search_time"])
 
 
 def domain_model(domain: Domain) -> Path:
@@ -217,11 +246,16 @@ class FastDownward(Planner):
                 str(problem), *self.after]
 
     def answer(self, done: Finished) -> Answer:
+        """The plan and statistics from ``sas_plan`` and the log; the translator logs its
+        operator count and wall-clock time, the search its expansions, evaluations and
+        time."""
         log = done.stdout + done.stderr
         time = last_number(r"Planner time: ([\d.]+)s", log, float)
         expansions = last_number(r"Expanded (\d+) state", log)
+        operators = last_number(r"Translator operators: (\d+)", log)
         if done.code in FD_UNSOLVABLE:
-            return Answer(FD_UNSOLVABLE[done.code], time=time, expansions=expansions)
+            return Answer(FD_UNSOLVABLE[done.code], time=time, expansions=expansions,
+                          ground_operators=operators)
         if done.code in FD_OUT_OF_MEMORY:
             return Answer("memory", note=f"exit code {done.code}")
         if done.code in FD_OUT_OF_TIME:
@@ -229,7 +263,12 @@ class FastDownward(Planner):
         plan = done.folder / "sas_plan"
         if done.code not in FD_PLAN_FOUND or not plan.is_file():
             return failure(done)
-        return Answer("solved", plan.read_text(), time, expansions)
+        return Answer("solved", plan.read_text(), time, expansions,
+                      evaluated=last_number(r"Evaluated (\d+) state", log),
+                      prep_time=last_number(r"Done! \[[\d.]+s CPU, ([\d.]+)s wall-clock\]",
+                                            log, float),
+                      search_time=last_number(r"Search time: ([\d.]+)s", log, float),
+                      ground_operators=operators)
 
     def version(self) -> str:
         return _distribution_version("up-fast-downward")
@@ -260,14 +299,23 @@ class Pyperplan(Planner):
                 str(domain), str(problem)]
 
     def answer(self, done: Finished) -> Answer:
+        """The plan from ``problem.pddl.soln``. pyperplan logs expansions, not evaluations,
+        and its times with two significant digits, so its phases are read from the log's
+        millisecond time stamps instead."""
         if done.code != 0:
             return failure(done)
         log = done.stderr + done.stdout
         solution = done.folder / "problem.pddl.soln"
         expansions = last_number(r"(\d+) Nodes expanded", log)
+        operators = last_number(r"(\d+) Operators created", log)
         if not solution.is_file():
-            return Answer("unsolvable", expansions=expansions)
-        return Answer("solved", solution.read_text(), None, expansions)
+            return Answer("unsolvable", expansions=expansions, ground_operators=operators)
+        started, searching, ended = (log_seconds(event, log) for event in
+                                     ("using search", "Search start", "Search end"))
+        return Answer("solved", solution.read_text(), None, expansions,
+                      prep_time=searching - started if started and searching else None,
+                      search_time=ended - searching if searching and ended else None,
+                      ground_operators=operators)
 
     def supports(self, domain: Domain) -> bool:
         return set(domain.requirements) <= STRIPS

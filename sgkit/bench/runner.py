@@ -89,13 +89,16 @@ def limited(command: list[str], timeout: float, memory_mb: int) -> list[str]:
 
 
 def execute(command: list[str], folder: Path, timeout: float,
-            memory_mb: int) -> Finished | None:
+            memory_mb: int | None) -> Finished | None:
     """Run ``command`` in ``folder`` under the limits; None if it hit the time limit.
 
     Whatever stops the wait (the limit, or a KeyboardInterrupt in this process), the
-    planner's process group is killed: no planner outlives its run.
+    planner's process group is killed: no planner outlives its run. With ``memory_mb``
+    None the command runs as it is, under the time limit only: a speed comparison
+    (:mod:`.speed`) times the planner's process alone, not the wrapper's Python start-up.
     """
-    process = subprocess.Popen(limited(command, timeout, memory_mb), cwd=folder,
+    wrapped = command if memory_mb is None else limited(command, timeout, memory_mb)
+    process = subprocess.Popen(wrapped, cwd=folder,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                start_new_session=True)
     try:
@@ -129,9 +132,9 @@ def read_task(task: BenchTask) -> tuple[Domain, Problem]:
 
 
 def ask(planner: Planner, domain: Path, problem: Path, folder: Path, timeout: float,
-        memory_mb: int) -> tuple[Answer, float]:
-    """``planner``'s answer on two PDDL files, run in ``folder`` under the limits, and the
-    wall-clock seconds it took (preparing its files included)."""
+        memory_mb: int | None) -> tuple[Answer, float]:
+    """``planner``'s answer on two PDDL files, run in ``folder`` under the limits (see
+    :func:`execute`), and the wall-clock seconds it took (preparing its files included)."""
     start = time.perf_counter()
     files = planner.prepare(domain, problem, folder)
     done = execute(planner.command(*files), folder, timeout, memory_mb)
