@@ -81,6 +81,13 @@ def chosen_benchmarks(args: argparse.Namespace) -> list[speed.Benchmark]:
                                args.limit)
 
 
+def large_tasks(out: Path) -> list[tuple[str, Path, Path]]:
+    """A task that compiles the relaxed heuristics under the default tiers (more than
+    20,000 relaxed actions), for the cold and warm start: the first of blocks-150."""
+    return [(f"{b.group} {b.name}", b.domain, b.problem)
+            for b in speed.blocks_benchmarks(out, (150,), 1)]
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_arguments(argv)
     started = datetime.now().strftime("%Y-%m-%d %H:%M")
@@ -93,7 +100,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_SETUP
     eager_timeout = args.eager_timeout or args.timeout
     limits = {p: eager_timeout if p in speed.EAGER else args.timeout for p in args.planners}
-    extra = start_up.section(start_up.measure(args.out)) if args.start_up else []
+    extra = start_up.section(start_up.measure(large_tasks(args.out))) if args.start_up else []
     runs = speed.measure_all(benchmarks, args.planners, limits)
     options = sys.argv[1:] if argv is None else argv
     command = shlex.join(["python", "benchmarks/planner_speed.py", *options])

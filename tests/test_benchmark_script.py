@@ -94,3 +94,26 @@ def test_ratios_turn_timeouts_into_bounds():
     assert ratio(math.inf, 2.0, 30, 60) == "> 15.0x"
     assert ratio(3.0, math.inf, 60, 60) == "< 0.05x"
     assert ratio(math.inf, math.inf, 60, 60) == "both time out"
+
+
+def test_cold_and_warm_share_one_fresh_numba_cache(monkeypatch, tmp_path):
+    """The cold run starts on an empty cache folder of its own, and the warm run reuses it;
+    the report's table has a row per task. (No planner runs: plan_once is replaced.)"""
+    from sgkit.bench import start_up
+
+    seen = []
+
+    def plan_once(domain, problem, env):
+        cache = Path(env["NUMBA_CACHE_DIR"])
+        seen.append((cache, list(cache.iterdir()), env.get("SGKIT_JIT")))
+        (cache / f"run{len(seen)}").touch()            # what a compilation would leave
+        return 1.0 + len(seen), 0.5, True
+    monkeypatch.setattr(start_up, "plan_once", plan_once)
+    monkeypatch.setenv("SGKIT_JIT", "0")
+    result = start_up.cold_and_warm("demo", tmp_path / "d.pddl", tmp_path / "p.pddl", jit="1")
+    (cold_cache, cold_files, jit), (warm_cache, warm_files, _) = seen
+    assert cold_files == [] and warm_cache == cold_cache and len(warm_files) == 1
+    assert jit == "1" and not cold_cache.exists()
+    assert (result.cold, result.warm, result.solved) == (2.0, 3.0, True)
+    lines = "\n".join(start_up.section([result])).splitlines()
+    assert any(line.startswith("| demo | 1 | 2.00 | 3.00 |") for line in lines)

@@ -24,6 +24,9 @@ Fast Downward side by side, one module per part of the job:
   thesis's summary columns;
 * ``blocks_large`` and ``blocks_gat``: thesis 4.2.1's and 4.2.2's Blocks experiments
   (Tables 7-8 and Figure 19; Tables 9-11), which ``benchmarks/learning_blocks_*.py`` run;
+* ``speed`` and ``start_up``: issues 2 and 12's planner speed comparison with pyperplan
+  and Fast Downward on PDDL files, whole processes, and the compiled heuristics' cold and
+  warm start (``benchmarks/planner_speed.py`` runs them);
 * ``cli``: ``sgkit bench run`` and ``sgkit bench report``.
 
 In a notebook::
