@@ -41,9 +41,10 @@ class RelaxedTask(NamedTuple):
     sparse rows): the preconditions of action ``a`` are
     ``pre_facts[pre_start[a]:pre_start[a + 1]]``, and likewise ``add_facts`` (the facts it
     adds), ``users`` (per fact: the actions that have it as a precondition) and
-    ``achievers`` (per fact: the actions adding it). The last seven fields are the initial
-    values of the loops' working arrays. Every field is a Python list (plain tier) or a
-    numpy array (compiled tier).
+    ``achievers`` (per fact: the actions adding it). The last nine fields are the initial
+    values of the loops' working arrays; ``no_entry`` is empty unless every action costs a
+    whole number of at least 1, when :func:`explore` queues facts in buckets. Every field
+    is a Python list (plain tier) or a numpy array (compiled tier).
     """
 
     pre_start: list
@@ -64,6 +65,8 @@ class RelaxedTask(NamedTuple):
     zero_level: list     # per fact: 0
     no_supporter: list   # per fact: -1
     unset: list          # per fact: False
+    no_entry: list       # per bucket (one per cost 0, 1, ..., number of facts): -1
+    entries: list        # per queue entry (at most one per fact and added fact): 0
 
     @property
     def n_facts(self) -> int:
@@ -119,6 +122,7 @@ def relaxed_task(task: Task) -> RelaxedTask:
                 cost.append(float(op.cost))
                 operator.append(index if index < n_operators else AXIOM)
     n_facts = len(task.facts) + 1
+    whole = all(c >= 1 and c == int(c) for c in cost)
     users: list[list[int]] = [[] for _ in range(n_facts)]
     achievers: list[list[int]] = [[] for _ in range(n_facts)]
     for action, (pre, add) in enumerate(zip(pres, adds)):
@@ -130,7 +134,8 @@ def relaxed_task(task: Task) -> RelaxedTask:
                        cost, operator, sorted(task.goal), [len(pre) for pre in pres],
                        [0.0] * len(pres), [0] * len(pres),
                        [float("inf")] * n_facts, [0] * n_facts, [-1] * n_facts,
-                       [False] * n_facts)
+                       [False] * n_facts, [-1] * (n_facts + 1 if whole else 0),
+                       [0] * (n_facts + sum(map(len, adds)) if whole else 0))
 
 
 def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
@@ -142,7 +147,13 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
     (``NO_FACT``: none is forbidden), which is how landmarks are found.
 
     Facts leave a priority queue cheapest first, ordered by (cost, level), so a fact's cost
-    is final when it leaves. Each action accumulates what its preconditions cost as they
+    is final when it leaves. When every action costs a whole number of at least 1 (unit
+    costs, say), the queue is a *bucket queue* instead: one stack of facts per cost, emptied
+    cheapest first, a push and a pop costing a few array writes, where a heap pays a
+    logarithm. Order within a bucket does not matter then: a fact's achievers cost at
+    least 1, so every offer of cost ``c`` comes from a fact cheaper than ``c``, and all of
+    them are made before bucket ``c`` is opened. Costs above the last bucket (h_add's sums
+    may grow past the number of facts) go to the heap, which is emptied after the buckets. Each action accumulates what its preconditions cost as they
     leave, the sum (h_add) and the highest level; for h_max the dearest is simply the last
     to leave. It *fires* when its last precondition leaves the queue, and offers each fact
     it adds its cost and level (one more than its preconditions' highest). An offer that is
@@ -166,15 +177,34 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
     for fact in goal:
         goal_left[fact] = True
     n_goals_left = len(goal)
-    queue = [(0.0, 0, fact) for fact in state]               # (cost, level, fact)
-    queue.append((0.0, 0, n_facts - 1))
-    for _, _, fact in queue:
+    n_buckets = len(relaxed.no_entry)                        # 0: the heap alone
+    latest = relaxed.no_entry.copy()                         # per bucket: its top entry
+    entry_fact = relaxed.entries.copy()                      # per entry: its fact
+    below = relaxed.entries.copy()                           # per entry: the next one down
+    start = [fact for fact in state]
+    start.append(n_facts - 1)                                # the state's facts and *true*
+    queue = [(0.0, 0, fact) for fact in start if n_buckets == 0]   # (cost, level, fact)
+    n_entries = 0
+    for fact in start:
         cost[fact] = 0.0
-    while queue and n_goals_left > 0:
-        fact_cost, fact_level, fact = heappop(queue)         # the cheapest fact left
+        if n_buckets > 0:                                    # bucket 0: a stack of them all
+            entry_fact[n_entries], below[n_entries] = fact, latest[0]
+            latest[0], n_entries = n_entries, n_entries + 1
+    bucket = 0                                               # the bucket being emptied
+    while n_goals_left > 0:
+        while bucket < n_buckets and latest[bucket] < 0:
+            bucket += 1                                      # the cheapest bucket not empty
+        if bucket < n_buckets:
+            entry = latest[bucket]
+            fact, latest[bucket] = entry_fact[entry], below[entry]
+        elif queue:
+            fact = heappop(queue)[2]                         # the cheapest fact left
+        else:
+            break
         if settled[fact]:
             continue                                         # an older, dearer entry
         settled[fact] = True
+        fact_cost, fact_level = cost[fact], level[fact]
         if goal_left[fact]:
             goal_left[fact] = False
             n_goals_left -= 1
@@ -197,7 +227,12 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
                 if offer_cost < known or (offer_cost == known and offer_level < level[added]):
                     cost[added], level[added] = offer_cost, offer_level
                     supporter[added] = action
-                    heappush(queue, (offer_cost, offer_level, added))
+                    if offer_cost < n_buckets:
+                        put = int(offer_cost)
+                        entry_fact[n_entries], below[n_entries] = added, latest[put]
+                        latest[put], n_entries = n_entries, n_entries + 1
+                    else:
+                        heappush(queue, (offer_cost, offer_level, added))
                 elif (offer_cost == known and offer_level == level[added]
                       and action < supporter[added]):
                     supporter[added] = action
