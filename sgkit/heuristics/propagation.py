@@ -41,8 +41,8 @@ class RelaxedTask(NamedTuple):
     sparse rows): the preconditions of action ``a`` are
     ``pre_facts[pre_start[a]:pre_start[a + 1]]``, and likewise ``add_facts`` (the facts it
     adds), ``users`` (per fact: the actions that have it as a precondition) and
-    ``achievers`` (per fact: the actions adding it). The last nine fields are the initial
-    values of the loops' working arrays; ``no_entry`` is empty unless every action costs a
+    ``achievers`` (per fact: the actions adding it). The last eight fields are the initial
+    values of the loops' working arrays; ``no_bucket`` is empty unless every action costs a
     whole number of at least 1, when :func:`explore` queues facts in buckets. Every field
     is a Python list (plain tier) or a numpy array (compiled tier).
     """
@@ -65,8 +65,7 @@ class RelaxedTask(NamedTuple):
     zero_level: list     # per fact: 0
     no_supporter: list   # per fact: -1
     unset: list          # per fact: False
-    no_entry: list       # per bucket (one per cost 0, 1, ..., number of facts): -1
-    entries: list        # per queue entry (at most one per fact and added fact): 0
+    no_bucket: list      # per bucket (one per cost 0, 1, ..., number of facts): -1
 
     @property
     def n_facts(self) -> int:
@@ -134,8 +133,7 @@ def relaxed_task(task: Task) -> RelaxedTask:
                        cost, operator, sorted(task.goal), [len(pre) for pre in pres],
                        [0.0] * len(pres), [0] * len(pres),
                        [float("inf")] * n_facts, [0] * n_facts, [-1] * n_facts,
-                       [False] * n_facts, [-1] * (n_facts + 1 if whole else 0),
-                       [0] * (n_facts + sum(map(len, adds)) if whole else 0))
+                       [False] * n_facts, [-1] * (n_facts + 1 if whole else 0))
 
 
 def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
@@ -148,8 +146,9 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
 
     Facts leave a priority queue cheapest first, ordered by (cost, level), so a fact's cost
     is final when it leaves. When every action costs a whole number of at least 1 (unit
-    costs, say), the queue is a *bucket queue* instead: one stack of facts per cost, emptied
-    cheapest first, a push and a pop costing a few array writes, where a heap pays a
+    costs, say), the queue is a *bucket queue* instead (Dial's): per cost, a doubly linked
+    list of the facts offered that cost, emptied cheapest first, so that a push, a pop and
+    moving a fact to a cheaper bucket cost a few array writes, where a heap pays a
     logarithm. Order within a bucket does not matter then: a fact's achievers cost at
     least 1, so every offer of cost ``c`` comes from a fact cheaper than ``c``, and all of
     them are made before bucket ``c`` is opened. Costs above the last bucket (h_add's sums
@@ -177,26 +176,28 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
     for fact in goal:
         goal_left[fact] = True
     n_goals_left = len(goal)
-    n_buckets = len(relaxed.no_entry)                        # 0: the heap alone
-    latest = relaxed.no_entry.copy()                         # per bucket: its top entry
-    entry_fact = relaxed.entries.copy()                      # per entry: its fact
-    below = relaxed.entries.copy()                           # per entry: the next one down
+    n_buckets = len(relaxed.no_bucket)                       # 0: the heap alone
+    first = relaxed.no_bucket.copy()                         # per bucket: its first fact
+    after = relaxed.no_supporter.copy()                      # per fact: the next in its bucket
+    before = relaxed.no_supporter.copy()                     # ... and the one before it
     start = [fact for fact in state]
     start.append(n_facts - 1)                                # the state's facts and *true*
     queue = [(0.0, 0, fact) for fact in start if n_buckets == 0]   # (cost, level, fact)
-    n_entries = 0
     for fact in start:
         cost[fact] = 0.0
-        if n_buckets > 0:                                    # bucket 0: a stack of them all
-            entry_fact[n_entries], below[n_entries] = fact, latest[0]
-            latest[0], n_entries = n_entries, n_entries + 1
+        if n_buckets > 0:                                    # into bucket 0
+            after[fact], first[0] = first[0], fact
+            if after[fact] >= 0:
+                before[after[fact]] = fact
     bucket = 0                                               # the bucket being emptied
     while n_goals_left > 0:
-        while bucket < n_buckets and latest[bucket] < 0:
+        while bucket < n_buckets and first[bucket] < 0:
             bucket += 1                                      # the cheapest bucket not empty
         if bucket < n_buckets:
-            entry = latest[bucket]
-            fact, latest[bucket] = entry_fact[entry], below[entry]
+            fact = first[bucket]
+            first[bucket] = after[fact]
+            if after[fact] >= 0:
+                before[after[fact]] = -1
         elif queue:
             fact = heappop(queue)[2]                         # the cheapest fact left
         else:
@@ -227,12 +228,20 @@ def explore(relaxed: RelaxedTask, state, goal, additive: bool, forbidden: int):
                 if offer_cost < known or (offer_cost == known and offer_level < level[added]):
                     cost[added], level[added] = offer_cost, offer_level
                     supporter[added] = action
-                    if offer_cost < n_buckets:
-                        put = int(offer_cost)
-                        entry_fact[n_entries], below[n_entries] = added, latest[put]
-                        latest[put], n_entries = n_entries, n_entries + 1
-                    else:
+                    if offer_cost >= n_buckets:                # the heap's, or past the buckets
                         heappush(queue, (offer_cost, offer_level, added))
+                    elif offer_cost < known:                 # to a cheaper bucket
+                        if known < n_buckets:                # out of its old one
+                            if before[added] >= 0:
+                                after[before[added]] = after[added]
+                            else:
+                                first[int(known)] = after[added]
+                            if after[added] >= 0:
+                                before[after[added]] = before[added]
+                        put = int(offer_cost)
+                        after[added], before[added], first[put] = first[put], -1, added
+                        if after[added] >= 0:
+                            before[after[added]] = added
                 elif (offer_cost == known and offer_level == level[added]
                       and action < supporter[added]):
                     supporter[added] = action
