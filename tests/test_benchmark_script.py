@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import csv
 import math
+import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -117,3 +119,23 @@ def test_cold_and_warm_share_one_fresh_numba_cache(monkeypatch, tmp_path):
     assert (result.cold, result.warm, result.solved) == (2.0, 3.0, True)
     lines = "\n".join(start_up.section([result])).splitlines()
     assert any(line.startswith("| demo | 1 | 2.00 | 3.00 |") for line in lines)
+
+
+def test_the_readme_quotes_the_speed_report_verbatim():
+    """The README's speed tables are copied from benchmarks/planner_speed.md, between
+    ``<!-- planner_speed.md -->`` markers, so a rerun that is not copied over fails here."""
+    readme = (ROOT / "README.md").read_text()
+    report = (ROOT / "benchmarks" / "planner_speed.md").read_text()
+    quoted = re.findall(r"<!-- planner_speed\.md -->\n(.*?)\n<!-- /planner_speed\.md -->",
+                        readme, re.S)
+    assert quoted
+    for text in quoted:
+        assert text.startswith("|") and text in report, text[:200]
+
+
+def test_a_load_above_the_cpu_count_marks_the_report_loaded():
+    from sgkit.bench.speed import loaded
+
+    busy = f"{os.cpu_count() + 1:.2f}, 0.50, 0.50"
+    assert "**loaded**" in loaded((busy, "0.10, 0.10, 0.10"))
+    assert loaded(("0.10, 0.10, 0.10", "?")) == ""

@@ -31,6 +31,7 @@ from __future__ import annotations
 import compileall
 import json
 import math
+import os
 import platform
 import shlex
 import statistics
@@ -449,7 +450,7 @@ def report(runs: list[SpeedRun], planners: list[str], limits: dict[str, float], 
         "",
         f"- Command: `{command}`",
         f"- Machine: {machine()}, {platform.system()} {platform.release()}; load average "
-        f"{loads[0]} at the start, {loads[1]} at the end",
+        f"{loads[0]} at the start, {loads[1]} at the end" + loaded(loads),
         f"- Versions: {versions(planners)}",
         "- Time limits (wall-clock, whole process): " + ", ".join(
             f"{p} {limits[p]:g} s" for p in planners),
@@ -493,6 +494,16 @@ def report(runs: list[SpeedRun], planners: list[str], limits: dict[str, float], 
         *extra,
     ])
     return page, rows
+
+
+def loaded(loads: tuple[str, str]) -> str:
+    """A warning when a load average passed the CPU count: other programs shared the CPUs,
+    and every wall-clock time is longer than on a quiet machine."""
+    values = [float(x) for text in loads for x in text.split(", ") if x != "?"]
+    if values and max(values) > (os.cpu_count() or 1):
+        return (" (**loaded**: other programs shared the CPUs, so wall-clock times are "
+                "longer than on a quiet machine)")
+    return ""
 
 
 def load_averages() -> str:
