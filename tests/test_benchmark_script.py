@@ -139,3 +139,19 @@ def test_a_load_above_the_cpu_count_marks_the_report_loaded():
     busy = f"{os.cpu_count() + 1:.2f}, 0.50, 0.50"
     assert "**loaded**" in loaded((busy, "0.10, 0.10, 0.10"))
     assert loaded(("0.10, 0.10, 0.10", "?")) == ""
+
+
+def test_a_planner_that_gives_up_is_unsolved_with_its_reason(monkeypatch, tmp_path):
+    """sgkit's own reasons ("timeout while searching", "stuck"...) read as unsolved, named
+    in the note; the whole-process time limit is a timeout. (No planner runs.)"""
+    from sgkit.bench import speed
+    from sgkit.bench.planners import Answer
+
+    bench = speed.Benchmark("g", "p", tmp_path / "d.pddl", tmp_path / "p.pddl")
+    for reason, status, note in (("timeout while searching", "unsolved",
+                                  "timeout while searching"),
+                                 ("unsolvable", "unsolved", "unsolvable"),
+                                 ("timeout", "timeout", "")):
+        monkeypatch.setattr(speed, "ask", lambda *args, **kw: (Answer(reason), 2.0))
+        run = speed.measure(bench, "fd-ff", 10)
+        assert (run.status, run.note, run.time) == (status, note, 2.0)

@@ -91,9 +91,9 @@ SPEED_PLANNERS: dict[str, Planner] = {
 DEFAULT_PLANNERS = ("sgkit", "sgkit-gbfs", "pyperplan", "fd-ff", "fd-lama-first")
 OPTIONAL_PLANNERS = ("sgkit-lama",)       # run only when asked for
 EAGER = {"sgkit-gbfs", "pyperplan"}        # the eager-GBFS runs, which get --eager-timeout
-# How a planner's answer reads as a speed run's status.
-STATUS = {"solved": "solved", "timeout": "timeout", "unsolvable": "unsolved",
-          "failed": "unsolved", "memory": "error", "crash": "error", "error": "error"}
+# How a planner's answer reads as a speed run's status; any other reason (proven
+# unsolvable, a search that gave up, sgkit's own limits) is "unsolved".
+STATUS = {"solved": "solved", "timeout": "timeout", "memory": "error", "crash": "error"}
 
 
 class SetupError(Exception):
@@ -264,10 +264,12 @@ def measure(bench: Benchmark, planner: str, timeout: float) -> SpeedRun:
     operators = answer.ground_operators
     if isinstance(chosen, Sgkit):
         operators = sgkit_ground_operators(bench.domain, bench.problem)
-    run = SpeedRun(planner, bench.group, bench.name, STATUS[answer.reason], wall,
+    status = STATUS.get(answer.reason, "unsolved")
+    run = SpeedRun(planner, bench.group, bench.name, status, wall,
                    expanded=answer.expansions, evaluated=answer.evaluated,
                    prep_time=answer.prep_time, search_time=answer.search_time,
-                   ground_operators=operators, note=answer.note)
+                   ground_operators=operators,
+                   note=answer.note or (answer.reason if status == "unsolved" else ""))
     if answer.reason == "solved" and answer.plan is not None:
         return check_plan(run, bench, answer.plan)
     return run
