@@ -9,11 +9,15 @@ from __future__ import annotations
 
 import csv
 import math
+import os
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+
+from sgkit.bench.speed import ratio
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "benchmarks" / "planner_speed.py"
@@ -87,9 +91,67 @@ def test_missing_test_data_exits_with_setup_hint(tmp_path, monkeypatch, capsys,
     assert "run `make venv`" in capsys.readouterr().err
 
 
-def test_ratios_turn_timeouts_into_bounds(benchmark_script):
-    ratio = benchmark_script("planner_speed").ratio
+def test_ratios_turn_timeouts_into_bounds():
     assert ratio(3.0, 1.5, 60, 60) == "2.0x"
     assert ratio(math.inf, 2.0, 30, 60) == "> 15.0x"
     assert ratio(3.0, math.inf, 60, 60) == "< 0.05x"
     assert ratio(math.inf, math.inf, 60, 60) == "both time out"
+
+
+def test_cold_and_warm_share_one_fresh_numba_cache(monkeypatch, tmp_path):
+    """The cold run starts on an empty cache folder of its own, and the warm run reuses it;
+    the report's table has a row per task. (No planner runs: plan_once is replaced.)"""
+    from sgkit.bench import start_up
+
+    seen = []
+
+    def plan_once(domain, problem, env):
+        cache = Path(env["NUMBA_CACHE_DIR"])
+        seen.append((cache, list(cache.iterdir()), env.get("SGKIT_JIT")))
+        (cache / f"run{len(seen)}").touch()            # what a compilation would leave
+        return 1.0 + len(seen), 0.5, True
+    monkeypatch.setattr(start_up, "plan_once", plan_once)
+    monkeypatch.setenv("SGKIT_JIT", "0")
+    result = start_up.cold_and_warm("demo", tmp_path / "d.pddl", tmp_path / "p.pddl", jit="1")
+    (cold_cache, cold_files, jit), (warm_cache, warm_files, _) = seen
+    assert cold_files == [] and warm_cache == cold_cache and len(warm_files) == 1
+    assert jit == "1" and not cold_cache.exists()
+    assert (result.cold, result.warm, result.solved) == (2.0, 3.0, True)
+    lines = "\n".join(start_up.section([result])).splitlines()
+    assert any(line.startswith("| demo | 1 | 2.00 | 3.00 |") for line in lines)
+
+
+def test_the_readme_quotes_the_speed_report_verbatim():
+    """The README's speed tables are copied from benchmarks/planner_speed.md, between
+    ``<!-- planner_speed.md -->`` markers, so a rerun that is not copied over fails here."""
+    readme = (ROOT / "README.md").read_text()
+    report = (ROOT / "benchmarks" / "planner_speed.md").read_text()
+    quoted = re.findall(r"<!-- planner_speed\.md -->\n(.*?)\n<!-- /planner_speed\.md -->",
+                        readme, re.S)
+    assert quoted
+    for text in quoted:
+        assert text.startswith("|") and text in report, text[:200]
+
+
+def test_a_load_above_the_cpu_count_marks_the_report_loaded():
+    from sgkit.bench.speed import loaded
+
+    busy = f"{os.cpu_count() + 1:.2f}, 0.50, 0.50"
+    assert "**loaded**" in loaded((busy, "0.10, 0.10, 0.10"))
+    assert loaded(("0.10, 0.10, 0.10", "?")) == ""
+
+
+def test_a_planner_that_gives_up_is_unsolved_with_its_reason(monkeypatch, tmp_path):
+    """sgkit's own reasons ("timeout while searching", "stuck"...) read as unsolved, named
+    in the note; the whole-process time limit is a timeout. (No planner runs.)"""
+    from sgkit.bench import speed
+    from sgkit.bench.planners import Answer
+
+    bench = speed.Benchmark("g", "p", tmp_path / "d.pddl", tmp_path / "p.pddl")
+    for reason, status, note in (("timeout while searching", "unsolved",
+                                  "timeout while searching"),
+                                 ("unsolvable", "unsolved", "unsolvable"),
+                                 ("timeout", "timeout", "")):
+        monkeypatch.setattr(speed, "ask", lambda *args, **kw: (Answer(reason), 2.0))
+        run = speed.measure(bench, "fd-ff", 10)
+        assert (run.status, run.note, run.time) == (status, note, 2.0)
