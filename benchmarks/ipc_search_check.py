@@ -20,7 +20,7 @@ and one problem file), on states of random walks from the initial state:
 
 Then it runs sgkit's ``lazy-gbfs`` (lazy greedy best-first with h_FF and preferred
 operators) and ``lama`` on each problem with a node limit (``--node-limit``), and Fast
-Downward's two configurations of ``planner_speed.py`` (lazy greedy h_FF, lama-first):
+Downward's two configurations of the speed report (lazy greedy h_FF, lama-first):
 expansions do not depend on how loaded the machine is, so this says which search needs
 less work where the timeouts were, whatever the speed of one expansion.
 
@@ -42,7 +42,9 @@ from pyperplan.heuristics.relaxation import hAddHeuristic, hFFHeuristic, hMaxHeu
 from pyperplan.planner import _ground, _parse
 from pyperplan.search.searchspace import make_root_node
 
-import planner_speed                      # benchmarks/planner_speed.py, beside this one
+from sgkit.bench.planners import last_number
+from sgkit.bench.runner import ask
+from sgkit.bench.speed import SPEED_PLANNERS
 from sgkit.pddl import load
 from sgkit.grounding import ground
 from sgkit.heuristics.relaxation import HAdd, HFF, HMax, relaxed_effect
@@ -50,6 +52,7 @@ from sgkit.search import Budget, search
 from sgkit.search.lama import unit_cost
 
 ROOT = Path(__file__).resolve().parent.parent
+FD_CONFIGS = ("fd-ff", "fd-lama-first")
 DOMAINS = ("visitall-sat11-strips", "barman-sat11-strips", "elevators-sat08-strips")
 COSTS = re.compile(r"\((?:increase|=|:functions|:metric)(?=[\s(])")
 
@@ -134,20 +137,19 @@ def check(domain: Path, problem: Path, count: int, seed: int) -> dict[str, str]:
 
 def fast_downward(domain: Path, problem: Path, config: str, timeout: float
                   ) -> dict[str, str]:
-    """One Fast Downward configuration of planner_speed.py, and what its log reports."""
+    """One Fast Downward configuration of the speed report (``sgkit.bench.speed``), and
+    what it answers."""
     with tempfile.TemporaryDirectory(prefix="downward-") as folder:
-        done = planner_speed.run_process(
-            planner_speed.fast_downward_command(config, domain.resolve(), problem.resolve()),
-            Path(folder), timeout)
-    log = done.stdout + done.stderr
-    solved = done.code == 0
+        answer, _ = ask(SPEED_PLANNERS[config], domain.resolve(), problem.resolve(),
+                        Path(folder), timeout, None)
+    solved = answer.reason == "solved"
+    plan = answer.plan or ""
+    steps = [line for line in plan.splitlines() if line.strip() and not line.startswith(";")]
     return {"domain": domain.parent.name, "search": config,
-            "result": "solved" if solved else "timeout" if done.code is None else "failed",
-            "expanded": str(planner_speed.number(r"Expanded (\d+) state", log) or "–"),
-            "plan length": str(planner_speed.number(r"Plan length: (\d+)", log)) if solved
-            else "–",
-            "plan cost": str(planner_speed.number(r"Plan cost: (\d+)", log)) if solved
-            else "–"}
+            "result": answer.reason if answer.reason in ("solved", "timeout") else "failed",
+            "expanded": str(answer.expansions if answer.expansions is not None else "–"),
+            "plan length": str(len(steps)) if solved else "–",
+            "plan cost": str(last_number(r"cost = (\d+)", plan)) if solved else "–"}
 
 
 def searches(domain: Path, problem: Path, node_limit: int) -> list[dict[str, str]]:
@@ -189,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
         checks.append(check(folder / "domain.pddl", problem, args.states, args.seed))
         runs += searches(folder / "domain.pddl", problem, args.node_limit)
         runs += [fast_downward(folder / "domain.pddl", problem, config, args.fd_timeout)
-                 for config in planner_speed.FD_CONFIGS]
+                 for config in FD_CONFIGS]
     command = " ".join(["python", "benchmarks/ipc_search_check.py", *(argv or sys.argv[1:])])
     page = (f"Written by `{command}`.\n\n{markdown(checks)}\n\n"
             f"Searches: sgkit within {args.node_limit} expansions, Fast Downward within "
