@@ -333,15 +333,19 @@ class Parser:
             except ValueError:
                 raise self.error(f"expected a number or a function term, found '{amount}'",
                                  amount) from None
-        name = self.head(amount, "a function name")
+        return Increase(self.function_term(amount, scope))
+
+    def function_term(self, node: SList, scope: _Scope) -> Atom:
+        """``(f t1 ... tn)``: a declared function applied to as many terms as it takes."""
+        name = self.head(node, "a function name")
         function = self.functions.get(name)
         if function is None:
             raise self.error(f"unknown function '{name}'", name)
-        args = tuple(self.term(arg, scope) for arg in amount[1:])
+        args = tuple(self.term(arg, scope) for arg in node[1:])
         if len(args) != len(function.parameters):
             raise self.error(f"wrong arity: '{name}' takes {len(function.parameters)} "
                              f"argument(s), got {len(args)}", name)
-        return Increase(Atom(str(name), args, at=self.where(amount)))
+        return Atom(str(name), args, at=self.where(node))
 
     # --- the domain ------------------------------------------------------------------
 
@@ -588,18 +592,10 @@ class Parser:
         return tuple(dict.fromkeys(atoms)), tuple(numbers)
 
     def numeric_fact(self, item: SList, scope: _Scope) -> tuple[Atom, float]:
-        term = item[1]
-        name = self.head(term, "a function name")
-        function = self.functions.get(name)
-        if function is None:
-            raise self.error(f"unknown function '{name}'", name)
-        args = tuple(self.term(arg, scope) for arg in term[1:])
-        if len(args) != len(function.parameters):
-            raise self.error(f"wrong arity: '{name}' takes {len(function.parameters)} "
-                             f"argument(s), got {len(args)}", name)
+        term = self.function_term(item[1], scope)
         value = self.symbol(item[2], "a number")
         try:
-            return Atom(str(name), args, at=self.where(term)), float(value)
+            return term, float(value)
         except ValueError:
             raise self.error(f"expected a number but found '{value}'", value) from None
 

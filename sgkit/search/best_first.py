@@ -33,8 +33,6 @@ generated; A* must wait until a state is expanded, or it could return a costlier
 
 from __future__ import annotations
 
-from heapq import heappop, heappush
-from itertools import count
 from math import inf
 
 from ..grounding.task import Operator, State, Task
@@ -42,6 +40,7 @@ from ..heuristics.base import Blind, GoalCount, Heuristic
 from .common import SearchStats, extract_plan
 from .open_list import AlternatingOpenList
 from .result import Budget, PlanResult
+from .uninformed import cheapest_first
 
 
 def astar(task: Task, heuristic: Heuristic | None = None, budget: Budget | None = None,
@@ -49,47 +48,10 @@ def astar(task: Task, heuristic: Heuristic | None = None, budget: Budget | None 
     """A* ordered by ``g + weight * h``; optimal when ``weight == 1`` and h is admissible.
 
     Without a heuristic, A* uses :class:`~sgkit.heuristics.base.Blind`, which keeps it
-    optimal (it becomes uniform-cost search). Entries are ``(f, h, tie, g, state)``: among
-    equal f, the state estimated closer to the goal goes first, then the older one.
-    Heuristic values are cached per state, so reopening a state never re-evaluates it.
+    optimal (it becomes uniform-cost search). The loop is uniform-cost search's
+    (:func:`~sgkit.search.uninformed.cheapest_first`) with ``weight * h`` added to the key.
     """
-    h = heuristic or Blind(task)
-    budget = budget or Budget()
-    stats = SearchStats()
-    h_init = h(task.init)
-    stats.evaluated += 1
-    if h_init == inf:
-        return stats.result("unsolvable")
-    h_of = {task.init: h_init}
-    parents = {task.init: None}
-    best_g = {task.init: 0.0}
-    tie = count()
-    frontier = [(weight * h_init, h_init, next(tie), 0.0, task.init)]
-    while frontier:
-        _, _, _, g, state = heappop(frontier)
-        if g > best_g[state]:
-            continue                        # stale: a cheaper path was found after this push
-        if task.is_goal(state):
-            return stats.result("solved", extract_plan(parents, state))
-        if reason := budget.exceeded(stats.expanded):
-            return stats.result(reason)
-        stats.expanded += 1
-        for op, child in task.successors(state):
-            stats.generated += 1
-            child_g = g + op.cost
-            if child_g >= best_g.get(child, inf):
-                continue                    # not a cheaper path to a state already reached
-            child_h = h_of.get(child)
-            if child_h is None:
-                child_h = h_of[child] = h(child)
-                stats.evaluated += 1
-            if child_h == inf:
-                continue                    # dead end
-            best_g[child] = child_g
-            parents[child] = (state, op)
-            heappush(frontier, (child_g + weight * child_h, child_h, next(tie), child_g, child))
-        stats.frontier(len(frontier))
-    return stats.result("unsolvable")
+    return cheapest_first(task, budget, heuristic or Blind(task), weight)
 
 
 def weighted_astar(task: Task, heuristic: Heuristic | None = None,

@@ -27,7 +27,8 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
-from ..grounding.task import Task
+from ..grounding.task import State, Task
+from ..heuristics.base import Heuristic
 from .common import SearchStats, extract_plan
 from .result import Budget, PlanResult
 
@@ -64,19 +65,42 @@ def breadth_first_search(task: Task, budget: Budget | None = None) -> PlanResult
 def uniform_cost_search(task: Task, budget: Budget | None = None) -> PlanResult:
     """Uniform-cost search (Dijkstra): complete, and optimal for non-negative costs.
 
-    The frontier is a binary heap of ``(g, tie, state)``; ``tie`` is an insertion counter,
-    so equal costs are expanded first-in first-out and runs are reproducible. A cheaper path
-    to a queued state pushes a second entry instead of updating the first in place (heaps
-    cannot do that cheaply); the stale entry is recognised and skipped when it surfaces.
+    The loop is :func:`cheapest_first` without a heuristic, so states leave the queue in
+    order of ``g`` alone.
+    """
+    return cheapest_first(task, budget)
+
+
+def cheapest_first(task: Task, budget: Budget | None = None,
+                   heuristic: Heuristic | None = None, weight: float = 1.0) -> PlanResult:
+    """Expand the queued state of least ``g + weight * h`` first; ``h = 0`` without a heuristic.
+
+    Without a heuristic this is uniform-cost search; with one it is A* (thesis 2.3), which
+    :mod:`~sgkit.search.best_first` builds on this loop: one loop shows that A* is
+    uniform-cost search with an estimate of the cost to go added to the key.
+    The frontier is a binary heap of ``(f, h, tie, g, state)``: among equal f, the state
+    estimated closer to the goal goes first, then the older one (``tie`` is an insertion
+    counter, so runs are reproducible). A cheaper path to a queued state pushes a second
+    entry instead of updating the first in place (heaps cannot do that cheaply); the stale
+    entry is recognised and skipped when it surfaces. A cheaper path to an expanded state
+    reopens it. Heuristic values are cached per state, so a reopened state is never
+    evaluated twice; ``h = inf`` marks a dead end, which is never queued.
     """
     budget = budget or Budget()
     stats = SearchStats()
+    h_of: dict[State, float] = {}
+    h_init = 0.0
+    if heuristic is not None:
+        h_init = h_of[task.init] = heuristic(task.init)
+        stats.evaluated += 1
+        if h_init == inf:
+            return stats.result("unsolvable")
     parents = {task.init: None}
     best_g = {task.init: 0.0}
     tie = count()
-    frontier = [(0.0, next(tie), task.init)]
+    frontier = [(weight * h_init, h_init, next(tie), 0.0, task.init)]
     while frontier:
-        g, _, state = heappop(frontier)
+        _, _, _, g, state = heappop(frontier)
         if g > best_g[state]:
             continue                        # stale: a cheaper path was found after this push
         if task.is_goal(state):
@@ -87,9 +111,18 @@ def uniform_cost_search(task: Task, budget: Budget | None = None) -> PlanResult:
         for op, child in task.successors(state):
             stats.generated += 1
             child_g = g + op.cost
-            if child_g < best_g.get(child, inf):
-                best_g[child] = child_g
-                parents[child] = (state, op)
-                heappush(frontier, (child_g, next(tie), child))
+            if child_g >= best_g.get(child, inf):
+                continue                    # not a cheaper path to a state already reached
+            child_h = 0.0
+            if heuristic is not None:
+                child_h = h_of.get(child)
+                if child_h is None:
+                    child_h = h_of[child] = heuristic(child)
+                    stats.evaluated += 1
+                if child_h == inf:
+                    continue                # dead end
+            best_g[child] = child_g
+            parents[child] = (state, op)
+            heappush(frontier, (child_g + weight * child_h, child_h, next(tie), child_g, child))
         stats.frontier(len(frontier))
     return stats.result("unsolvable")
