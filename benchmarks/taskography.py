@@ -35,7 +35,7 @@ import sys
 import time
 from pathlib import Path
 
-from sgkit.bench.cli import bench_report_command, bench_run_command
+from sgkit.cli import main as sgkit
 from sgkit.domains.taskography import DOMAINS
 from sgkit.learning.labels import examples
 from sgkit.learning.suites import taskography_suite
@@ -91,12 +91,12 @@ def main(argv: list[str]) -> int:
            "--planners", args.planners, "--jobs", str(args.jobs), "--out", str(args.store)]
     run += ["--limit", str(args.problems)] if args.problems is not None else []
     run += ["--timeout", str(args.timeout)] if args.timeout is not None else []
-    code = bench_run_command(run)
+    code = sgkit(["bench", "run", *run])
     if code != 0:
         return code
     results = ROOT / "benchmarks/results/taskography.jsonl"
     shutil.copyfile(args.store, results)
-    return bench_report_command(["--store", str(results), "--out", str(ROOT / "benchmarks")])
+    return sgkit(["bench", "report", "--store", str(results), "--out", str(ROOT / "benchmarks")])
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ from typing import Callable, NoReturn, Sequence
 # registries below import sgkit.search, which imports numpy); a value the user chose wins.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from .bench.cli import add_bench_commands
 from .errors import GroundingLimit, PDDLError, UsageError
 from .heuristics import HEURISTICS
 from .learning.names import (ACTION_GUIDANCE, DEFAULT_GAMMA, DEFAULT_K, DEFAULT_MODE, GUIDANCE,
@@ -381,14 +382,15 @@ def _labeler(name: str):
     return LABELERS[name]
 
 
-def bench_command(args: argparse.Namespace) -> int:
-    from .bench.cli import bench_report_command, bench_run_command
-
-    command = bench_run_command if args.bench_command == "run" else bench_report_command
-    return command(args.arguments)
-
-
 # --- entry point ---------------------------------------------------------------------------
+
+def command_group(commands: argparse._SubParsersAction, name: str,
+                  text: str) -> argparse._SubParsersAction:
+    """The subcommands of a command that is a group of them (``sgkit sgplan generate``)."""
+    group = commands.add_parser(name, help=text)
+    return group.add_subparsers(dest=f"{name}_command", metavar="COMMAND", required=True,
+                                parser_class=Parser)
+
 
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="sgkit", description="Task planning over PDDL and 3D scene graphs.")
@@ -437,9 +439,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--json", action="store_true")
     check.set_defaults(run=check_command)
 
-    sgplan = commands.add_parser("sgplan", help="the SGPlan benchmark of AI2-THOR rooms")
-    sgplan_commands = sgplan.add_subparsers(dest="sgplan_command", required=True,
-                                            parser_class=Parser)
+    sgplan_commands = command_group(commands, "sgplan", "the SGPlan benchmark of AI2-THOR rooms")
     generate = sgplan_commands.add_parser(
         "generate", help="write the SGPlan tasks as PDDL (domain, problems, tasks.csv)")
     generate.add_argument("--out", type=output_folder, default=None,
@@ -453,9 +453,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_limits(generate, None)
     generate.set_defaults(run=sgplan_generate_command)
 
-    house = commands.add_parser("house", help="building-scale houses of several real rooms")
-    house_commands = house.add_subparsers(dest="house_command", required=True,
-                                          parser_class=Parser)
+    house_commands = command_group(commands, "house", "building-scale houses of several real rooms")
     house_generate = house_commands.add_parser("generate", help="write the house task set")
     house_generate.add_argument("--out", type=output_folder, required=True,
                                 help="output folder")
@@ -464,9 +462,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_limits(house_generate, None)
     house_generate.set_defaults(run=house_generate_command)
 
-    blocks = commands.add_parser("blocks", help="the Blocks suites of the learning experiments")
-    blocks_commands = blocks.add_subparsers(dest="blocks_command", required=True,
-                                            parser_class=Parser)
+    blocks_commands = command_group(commands, "blocks",
+                                    "the Blocks suites of the learning experiments")
     blocks_generate = blocks_commands.add_parser(
         "generate", help="write a suite's domain and train/test problems (for sgkit train)")
     blocks_generate.add_argument("--suite", choices=["a", "b"], default="b",
@@ -492,13 +489,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_limits(train, None)
     train.set_defaults(run=train_command, passthrough=True)     # `sgkit train --help`
 
-    bench = commands.add_parser("bench", help="run and report the SGPlan benchmark")
-    bench_commands = bench.add_subparsers(dest="bench_command", required=True,
-                                          parser_class=Parser)
-    for name, text in (("run", "run planners on SGPlan tasks into a resumable store"),
-                       ("report", "tables and figures from a results store")):
-        bench_commands.add_parser(name, help=text, add_help=False).set_defaults(
-            run=bench_command, passthrough=True)       # `sgkit bench run --help`
+    add_bench_commands(command_group(commands, "bench", "run and report the SGPlan benchmark"))
     return parser
 
 
@@ -510,10 +501,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     started = time.perf_counter() - (process_age() if argv is None else 0.0)
     parser = build_parser()
     args, rest = parser.parse_known_args(argv)
-    if getattr(args, "passthrough", False):     # train and bench parse their own options
+    if getattr(args, "passthrough", False):     # train parses its own options
         args.arguments = rest
     elif rest:
         parser.error(f"unrecognized arguments: {' '.join(rest)}")
+    else:                                       # what `bench run` records in its store
+        args.arguments = list(sys.argv[1:] if argv is None else argv)[2:]
     run: Callable[[argparse.Namespace], int] = args.run
     stop = (lambda limit: _exit_now(_report_limit(args, limit))) if argv is None else None
     try:

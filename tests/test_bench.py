@@ -18,13 +18,13 @@ from pathlib import Path
 import pytest
 
 from sgkit.bench import (PLANNERS, BenchTask, Run, Store, load_tasks, local_results,
-                         plan_runs, planners, reports, run_benchmark, run_one, select,
+                         plan_runs, reports, run_benchmark, run_one, select,
                          stratified_sample)
-from sgkit.bench.cli import bench_report_command, bench_run_command
 from sgkit.bench.harm import lit_by_goal, sgplan_constraints
-from sgkit.bench.planners import Command
+from sgkit.bench.planners import Command, planners
 from sgkit.bench.store import StoreError
 from sgkit.bench.tasks import shares
+from sgkit.cli import main
 from sgkit.domains import blocks
 from sgkit.domains.sgplan import SPLITS, TASK_COUNTS, TASK_TYPES, write_tasks
 from sgkit.pddl import load_domain, load_problem, write_domain, write_problem
@@ -283,7 +283,8 @@ def test_report_tables_have_the_thesis_shape(reference):
 
 
 def test_report_command_writes_the_page_and_figures(reference, tmp_path):
-    assert bench_report_command(["--store", str(reference.path), "--out", str(tmp_path)]) == 0
+    assert main(["bench", "report", "--store", str(reference.path),
+                 "--out", str(tmp_path)]) == 0
     page = (tmp_path / "reference.md").read_text()
     for heading in ("Table 5", "Table 12", "Table 13", "Table 6", "Figure 18", "Figure 22",
                     "do no harm", "FD-Classic (thesis)", "sgkit bench run"):
@@ -295,11 +296,12 @@ def test_report_command_writes_the_page_and_figures(reference, tmp_path):
 
 
 def test_cli_errors_are_one_line(tmp_path, capsys):
-    assert bench_run_command(["--out", str(tmp_path / "s"), "--planners", "nope"]) == 2
+    assert main(["bench", "run", "--out", str(tmp_path / "s"), "--planners", "nope"]) == 2
     assert "unknown planner(s) nope" in capsys.readouterr().err
-    assert bench_run_command(["--out", str(tmp_path / "s"), "--tasks", str(tmp_path)]) == 2
+    assert main(["bench", "run", "--out", str(tmp_path / "s"), "--tasks",
+                 str(tmp_path)]) == 2
     assert "no tasks.csv" in capsys.readouterr().err
-    assert bench_report_command(["--store", str(tmp_path / "none.jsonl")]) == 2
+    assert main(["bench", "report", "--store", str(tmp_path / "none.jsonl")]) == 2
     assert "no store" in capsys.readouterr().err
 
 
@@ -308,12 +310,12 @@ def test_run_says_its_plan_of_work_and_an_incomplete_last_line(tmp_path, folder,
     store.write_text('{"kind": "result", "planner": "classic", "task": "tr')
     argv = ["--out", str(store), "--tasks", str(folder), "--planners", "classic",
             "--split", "train", "--task-type", "LoiL,PaP", "--quiet", "--timeout", "30"]
-    assert bench_run_command(argv) == 0
+    assert main(["bench", "run", *argv]) == 0
     err = capsys.readouterr().err
     assert f"{store}:1: an incomplete last line (a write was interrupted) is cut off" in err
     assert (f"2 runs (2 tasks x 1 planners: classic), 0 already in {store}; 2 to do, "
             "1 at a time, 30 s limit each: at most 60 s") in err
-    assert bench_run_command(argv) == 0
+    assert main(["bench", "run", *argv]) == 0
     assert "0 to do" in capsys.readouterr().err
 
 
@@ -321,7 +323,7 @@ def test_a_second_run_on_a_store_in_use_is_refused(tmp_path, folder, capsys):
     """Two `bench run`s on one store would both do every missing run."""
     store = Store(tmp_path / "s.jsonl")
     with store.locked():
-        code = bench_run_command(["--out", str(store.path), "--tasks", str(folder)])
+        code = main(["bench", "run", "--out", str(store.path), "--tasks", str(folder)])
     assert code == 2
     assert "another sgkit bench run is writing this store" in capsys.readouterr().err
     with store.locked():                      # released when the holder is done

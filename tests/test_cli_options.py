@@ -4,13 +4,14 @@ naming the option (sgkit.options.Parser), and the option rules the README states
 from __future__ import annotations
 
 import argparse
+import json
+import shlex
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-from sgkit.bench.cli import report_parser, run_parser
 from sgkit.cli import build_parser, main, train_parser
 from sgkit.options import megabytes, output_file, output_folder, positive_float, positive_int
 from sgkit.paths import shipped_model
@@ -19,8 +20,7 @@ ROOT = Path(__file__).resolve().parent.parent
 DOMAIN = str(ROOT / "sgkit" / "data" / "blocks" / "domain.pddl")
 DEMO = str(ROOT / "sgkit" / "data" / "blocks" / "demo.pddl")
 UNWRITABLE = "/proc/sgkit-no-such-dir/out"          # no one may create folders in /proc
-PASSTHROUGH = {("train",): train_parser, ("bench", "run"): run_parser,
-               ("bench", "report"): report_parser}
+PASSTHROUGH = {("train",): train_parser}
 
 
 def commands(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
@@ -89,6 +89,26 @@ def test_help_of_every_command_group_exits_0(capsys, argv):
     except SystemExit as stop:
         code = stop.code
     assert code == 0 and "usage:" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv", [["bench"], ["bench", "walk"], ["sgplan"], ["blocks", "x"]])
+def test_a_command_group_without_a_command_of_its_own_is_one_line(capsys, argv):
+    code, err = run(capsys, argv)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "COMMAND" in err, err
+    assert f"see sgkit {argv[0]} --help" in err
+
+
+def test_bench_run_records_its_options_in_the_store(tmp_path):
+    """``bench run`` is a subcommand of the one parser, and still says in its store how it
+    was run (so that a rerun can be told apart from another experiment)."""
+    from sgkit.domains.sgplan import write_tasks
+
+    write_tasks(tmp_path / "tasks", 0, 1, 1)
+    argv = ["--out", str(tmp_path / "s.jsonl"), "--tasks", str(tmp_path / "tasks"),
+            "--planners", "classic", "--limit", "1", "--task-type", "LoiL", "--quiet"]
+    assert main(["bench", "run", *argv]) == 0
+    session = json.loads((tmp_path / "s.jsonl").read_text().splitlines()[0])
+    assert session["command"] == shlex.join(["sgkit", "bench", "run", *argv])
 
 
 @pytest.mark.parametrize("limit", [["--timeout", "-1"], ["--timeout", "0"],

@@ -4,8 +4,8 @@ Every module's imports are read with :mod:`ast`, function-local ones and ``from 
 included, resolved to the sgkit module they name and mapped to that module's layer. The
 order, lowest first (one level may hold several packages, which may then import each other):
 
-0. ``errors``, ``paths``, ``options``, ``progress``, ``limits`` and the top package: shared by all, they
-   import nothing of sgkit's (beyond ``errors``).
+0. ``errors``, ``paths``, ``options``, ``progress``, ``limits``, ``lazy`` and the top
+   package: shared by all, they import nothing of sgkit's (beyond ``errors``).
 1. ``pddl``; 2. ``grounding``, ``validate``; 3. ``heuristics``; 4. ``search``;
 5. ``planner``: the whole pipeline in one call, above the searches it picks;
 6. ``domains``, ``scenegraph`` (the SGPlan generator plans with ``planner``);
@@ -25,7 +25,7 @@ import sgkit
 ROOT = Path(sgkit.__file__).parent
 
 LAYERS = {
-    "": 0, "errors": 0, "paths": 0, "options": 0, "progress": 0, "limits": 0,
+    "": 0, "errors": 0, "paths": 0, "options": 0, "progress": 0, "limits": 0, "lazy": 0,
     "pddl": 1,
     "grounding": 2, "validate": 2,
     "heuristics": 3,

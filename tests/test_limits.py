@@ -19,7 +19,6 @@ from pathlib import Path
 import pytest
 
 from conftest import PDDLGYM, START_MB, run_sgkit
-from sgkit.bench.cli import report_parser, run_parser
 from sgkit.cli import build_parser
 from sgkit.domains.blocks import generate
 from sgkit.limits import EXIT_MARGIN, LimitReached, bounded, deadline
@@ -136,8 +135,6 @@ def leaves(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
 def test_every_command_has_a_time_limit_and_a_memory_bound():
     found = {}
     for path, parser in leaves(build_parser()):
-        if path[0] == "bench":        # bench parses its own options: per run, and in total
-            parser = {"run": run_parser, "report": report_parser}[path[1]]()
         found[" ".join(path)] = {a.dest: a.option_strings[0] for a in parser._actions
                                  if a.option_strings}
     assert {"plan", "check", "validate", "prune", "sgplan generate", "house generate",

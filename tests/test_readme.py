@@ -14,7 +14,6 @@ from pathlib import Path
 
 import pytest
 
-from sgkit.bench.cli import report_parser, run_parser
 from sgkit.cli import build_parser
 from sgkit.cli import train_parser
 
@@ -23,8 +22,7 @@ README = (ROOT / "README.md").read_text()
 BLOCKS = re.findall(r"^```[a-z]*\n(.*?)^```", README, re.S | re.M)
 INLINE = [" ".join(c.split()) for c in re.findall(r"`((?:sgkit|make|python) [^`]*)`", README)]
 PLACEHOLDER = re.compile(r"\b[A-Z]{2,}\b|\[")       # DOMAIN, [--json]: a synopsis
-PASSTHROUGH = {("train",): train_parser, ("bench", "run"): run_parser,
-               ("bench", "report"): report_parser}
+PASSTHROUGH = {("train",): train_parser}
 #: Concrete README commands that take minutes (the benchmark runs), run by no test here;
 #: every other concrete command must be run by a test below.
 LONG = ("sgkit bench run --out benchmarks/out/", "sgkit bench report --store benchmarks/out/")

@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 
 from sgkit.bench import reports, thesis_numbers
-from sgkit.bench.cli import bench_report_command, bench_run_command
 from sgkit.bench.page import planner_line
 from sgkit.bench.planners import PLANNERS, domain_model
 from sgkit.bench.tasks import taskography_tasks
+from sgkit.cli import main
 from sgkit.domains import taskography
 from sgkit.pddl import planning_domain
 from sgkit.learning.suites import TASKOGRAPHY_TRAIN, taskography_suite
@@ -53,19 +53,19 @@ def pd_isna(value) -> bool:
 
 @pytest.mark.parametrize("argv, message", [
     (["--domains", SMALL], "--domains and --unseen go with --suite taskography"),
-    (["--suite", "taskography", "--tasks", "somewhere"], "--tasks names an SGPlan task folder"),
+    (["--suite", "taskography", "--tasks", "somewhere"], "--tasks: names an SGPlan task folder"),
     (["--suite", "taskography", "--domains", "taskographyv9"], "unknown Taskography domain"),
 ])
 def test_bench_run_refuses_options_that_do_not_fit_the_suite(tmp_path, capsys, argv, message):
-    assert bench_run_command(argv + ["--out", str(tmp_path / "s.jsonl")]) == 2
+    assert main(["bench", "run", *argv, "--out", str(tmp_path / "s.jsonl")]) == 2
     assert message in capsys.readouterr().err
 
 
 def test_a_taskography_run_is_stored_validated_and_reported_beside_the_published(tmp_path):
     store = tmp_path / "tg.jsonl"
-    code = bench_run_command(["--suite", "taskography", "--domains", SMALL, "--unseen",
-                              "--limit", "1", "--planners", "classic", "--quiet",
-                              "--out", str(store)])
+    code = main(["bench", "run", "--suite", "taskography", "--domains", SMALL, "--unseen",
+                 "--limit", "1", "--planners", "classic", "--quiet",
+                 "--out", str(store)])
     assert code == 0
     records = [json.loads(line) for line in store.read_text().splitlines()]
     results = [r for r in records if r["kind"] == "result"]
@@ -73,7 +73,7 @@ def test_a_taskography_run_is_stored_validated_and_reported_beside_the_published
     assert results[0]["solved"] and results[0]["valid"] and results[0]["timeout"] == 30.0
     sessions = [r for r in records if r["kind"] == "session"]
     assert sessions[0]["suite"] == "taskography"
-    assert bench_report_command(["--store", str(store), "--out", str(tmp_path)]) == 0
+    assert main(["bench", "report", "--store", str(store), "--out", str(tmp_path)]) == 0
     page = (tmp_path / "tg.md").read_text()
     assert "# Taskography benchmark: tg" in page
     assert "FD lama-first (published) success" in page and "| 0.67 |" in page

@@ -37,12 +37,19 @@ In a notebook::
     reports.completion(reports.results_frame(store.results()))
 """
 
-from . import reports
-from .planners import PLANNERS, Planner, planners
-from .runner import Run, local_results, plan_runs, run_benchmark, run_one
-from .store import Store
-from .tasks import BenchTask, load_tasks, select, stratified_sample
+from ..lazy import lazy_names
 
-__all__ = ["BenchTask", "PLANNERS", "Planner", "Run", "Store", "load_tasks", "local_results",
-           "plan_runs", "planners", "reports", "run_benchmark", "run_one", "select",
-           "stratified_sample"]
+#: Each public name and the module defining it: pandas and networkx (the stores, reports
+#: and tasks) load on first use, so ``sgkit``'s parser can hold ``sgkit bench``'s options.
+#: (``sgkit.bench.planners`` is the module, like every submodule; its ``planners`` picks
+#: planners by name.)
+_LAZY = {
+    "reports": "reports", "PLANNERS": "planners", "Planner": "planners", "Run": "runner",
+    "local_results": "runner", "plan_runs": "runner", "run_benchmark": "runner",
+    "run_one": "runner",
+    "Store": "store", "BenchTask": "tasks", "load_tasks": "tasks", "select": "tasks",
+    "stratified_sample": "tasks",
+}
+
+__all__ = sorted(_LAZY)
+__getattr__, __dir__ = lazy_names(__name__, _LAZY)

@@ -1,6 +1,8 @@
 """``sgkit bench run`` and ``sgkit bench report``: the benchmark from the command line.
 
-Each command parses its own arguments, so ``sgkit.cli`` only has to hand them over::
+Both are subcommands of ``sgkit``'s one parser: :func:`add_bench_commands` declares them
+(with the parser helpers of :mod:`sgkit.options`), ``sgkit.cli`` runs them within their
+limits and turns a :class:`~sgkit.errors.UsageError` into one line and exit code 2::
 
     sgkit bench run --out runs.jsonl --sample 50 --seed 0 --jobs 2
     sgkit bench report --store runs.jsonl --out benchmarks
@@ -20,13 +22,10 @@ from contextlib import ExitStack
 from functools import partial
 from pathlib import Path
 
-from ..limits import bounded
-from ..options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, Parser, add_limits,
-                       output_file, output_folder, positive_float, positive_int)
+from ..errors import UsageError
+from ..options import (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, add_limits, output_file,
+                       output_folder, positive_float, positive_int)
 from .planners import PLANNERS, planners
-from .store import Store, StoreError
-from ..learning.suites import TASKOGRAPHY_TRAIN
-from .tasks import load_tasks, select, stratified_sample, taskography_tasks
 
 # Wall-clock seconds per run by suite: the thesis's 10 s on SGPlan; 30 s on Taskography,
 # whose problems are 10-50 times larger (the limit its own benchmark uses for PLOI).
@@ -37,10 +36,21 @@ def _names(text: str) -> list[str]:
     return [name.strip() for name in text.split(",") if name.strip()]
 
 
-def run_parser() -> argparse.ArgumentParser:
-    parser = Parser(prog="sgkit bench run",
-                    description="Run planners on SGPlan or Taskography tasks into a "
-                                "resumable store.")
+def add_bench_commands(bench_commands: argparse._SubParsersAction) -> None:
+    """Declare ``run`` and ``report`` in ``sgkit bench``'s subcommands."""
+    run = bench_commands.add_parser(
+        "run", help="run planners on SGPlan tasks into a resumable store",
+        description="Run planners on SGPlan or Taskography tasks into a resumable store.")
+    _add_run_options(run)
+    run.set_defaults(run=bench_run_command)
+    report = bench_commands.add_parser(
+        "report", help="tables and figures from a results store",
+        description="Tables (Markdown) and figures (PNG) from a results store.")
+    _add_report_options(report)
+    report.set_defaults(run=bench_report_command)
+
+
+def _add_run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--suite", choices=tuple(SUITE_TIMEOUTS), default="sgplan",
                         help="sgplan (thesis 4.1) or taskography (the imported Gibson "
                              "problems, data/taskography/; default: sgplan)")
@@ -78,20 +88,23 @@ def run_parser() -> argparse.ArgumentParser:
                         help="dispatch through the Dask scheduler at this address")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     add_limits(parser, None, flag="--total-timeout", memory=False)
-    return parser
 
 
-def bench_run_command(argv: list[str]) -> int:
-    """``sgkit bench run``: plan, say what will run, run what the store lacks, summarise."""
-    args = run_parser().parse_args(argv)
-    with bounded(args.time_limit, None):
-        return _bench_run(args, argv)
-
-
-def _bench_run(args: argparse.Namespace, argv: list[str]) -> int:
+def bench_run_command(args: argparse.Namespace) -> int:
+    """``sgkit bench run``: plan, say what will run, run what the store lacks, summarise.
+    ``args.arguments`` (the options after ``bench run``) go into the store's session line."""
+    from ..learning.suites import TASKOGRAPHY_TRAIN
     from .cluster import ClusterUnavailable, dask_results
     from .runner import local_results, plan_runs, run_benchmark
+    from .store import Store, StoreError
+    from .tasks import load_tasks, select, stratified_sample, taskography_tasks
 
+    if args.suite == "taskography" and args.tasks is not None:
+        raise UsageError("argument --tasks: names an SGPlan task folder; --suite taskography "
+                         "reads data/taskography/ (--domains, --split)")
+    if args.suite != "taskography" and (args.domains is not None or args.unseen):
+        raise UsageError("argument --domains/--unseen: --domains and --unseen go with "
+                         "--suite taskography")
     hold = ExitStack()
     try:
         chosen = planners(args.planners)
@@ -102,16 +115,11 @@ def _bench_run(args: argparse.Namespace, argv: list[str]) -> int:
         hold.enter_context(store.locked())
         timeout = args.timeout if args.timeout is not None else SUITE_TIMEOUTS[args.suite]
         if args.suite == "taskography":
-            if args.tasks is not None:
-                raise ValueError("--tasks names an SGPlan task folder; --suite taskography "
-                                 "reads data/taskography/ (--domains, --split)")
             splits = args.split or ["train"]
             skip = TASKOGRAPHY_TRAIN if args.unseen else 0
             tasks = [t for split in splits
                      for t in taskography_tasks(args.domains, split, skip)]
             tasks = select(tasks, None, None, args.limit)
-        elif args.domains is not None or args.unseen:
-            raise ValueError("--domains and --unseen go with --suite taskography")
         else:
             if args.tasks is None:
                 print(f"sgkit bench run: no --tasks: using {DEFAULT_TASKS_NOTE}",
@@ -141,7 +149,8 @@ def _bench_run(args: argparse.Namespace, argv: list[str]) -> int:
                 "memory_mb": args.memory, "tasks": len(tasks)}
     with hold:
         try:
-            summary = run_benchmark(runs, store, dispatch, argv, not args.quiet, settings)
+            summary = run_benchmark(runs, store, dispatch, args.arguments, not args.quiet,
+                                    settings)
         except ClusterUnavailable as error:
             print(f"sgkit bench run: {error}", file=sys.stderr)
             return EXIT_BAD_INPUT
@@ -160,7 +169,7 @@ DEFAULT_TASKS_NOTE = ("the SGPlan tasks of seed 0 in data/sgplan/tasks/seed-0 (g
                       "--tasks DIR reads a folder written by `sgkit sgplan generate --out DIR`")
 
 
-def work_plan(runs: list, done: set, tasks: int, jobs: int, store: Store) -> str:
+def work_plan(runs: list, done: set, tasks: int, jobs: int, store: "Store") -> str:
     """The plan of work, said before starting: how many runs, of what, and how long.
 
     The bound is every run to do taking its whole limit; the estimate uses the mean wall
@@ -175,6 +184,8 @@ def work_plan(runs: list, done: set, tasks: int, jobs: int, store: Store) -> str
             f"{', '.join(names)}), {len(runs) - len(todo)} already in {store.path}; "
             f"{len(todo)} to do, {jobs} at a time, {limit:g} s limit each: at most "
             f"{_duration(bound)}")
+    from .store import Store
+
     means = _mean_wall_times(store.results())
     sample = SAMPLE_STORE if SAMPLE_STORE.is_file() else None
     if sample is not None and any(run.planner.name not in means for run in todo):
@@ -205,27 +216,19 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 3600:.1f} h"
 
 
-def report_parser() -> argparse.ArgumentParser:
-    parser = Parser(prog="sgkit bench report",
-                     description="Tables (Markdown) and figures (PNG) from a results store.")
+def _add_report_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--store", required=True, type=Path, help="the results store")
     parser.add_argument("--out", type=output_folder, default=None,
                         help="folder for STORE-NAME.md and figures/ (default: the store's)")
     parser.add_argument("--ablate", default=None,
                         help="planner of the Table 6 ablation (default: fd-dijkstra)")
     add_limits(parser, None)
-    return parser
 
 
-def bench_report_command(argv: list[str]) -> int:
+def bench_report_command(args: argparse.Namespace) -> int:
     """``sgkit bench report``: write the Markdown page and its PNG figures."""
-    args = report_parser().parse_args(argv)
-    with bounded(args.time_limit, args.memory_limit):
-        return _bench_report(args)
-
-
-def _bench_report(args: argparse.Namespace) -> int:
     from .page import write_report
+    from .store import Store, StoreError
 
     if not args.store.is_file():
         print(f"sgkit bench report: no store at {args.store}", file=sys.stderr)

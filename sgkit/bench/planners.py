@@ -30,7 +30,6 @@ run can be pickled and sent to another process or to a Dask worker, with the pla
 
 from __future__ import annotations
 
-import importlib.metadata
 import importlib.util
 import json
 import re
@@ -305,6 +304,8 @@ class Command(Planner):
 
 
 def _distribution_version(name: str) -> str:
+    import importlib.metadata     # ~60 modules: only for the store's session line
+
     try:
         return importlib.metadata.version(name)
     except importlib.metadata.PackageNotFoundError:

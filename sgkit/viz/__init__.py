@@ -14,13 +14,12 @@ same way and none of them defines code another one needs:
   figures :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`.
 
 ``import sgkit.viz`` stays light: matplotlib and meshcat are imported only when one of
-their functions is first asked for.
+their functions is first asked for (:func:`sgkit.lazy.lazy_names`).
 """
 
 from __future__ import annotations
 
-import importlib
-
+from ..lazy import lazy_names
 from .source import show_source
 
 _LAZY = {
@@ -33,16 +32,4 @@ _LAZY = {
 }
 
 __all__ = ["show_source", *_LAZY]
-
-
-def __getattr__(name: str):
-    """Import a drawing function's module the first time the function is asked for."""
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_names(__name__, _LAZY)
