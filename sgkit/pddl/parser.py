@@ -451,31 +451,27 @@ class Parser:
         return tuple(t for t in declared if t.name != ROOT_TYPE)
 
     def predicates_section(self, section: SList) -> tuple[Predicate, ...]:
-        result = []
-        for item in section[1:]:
-            item = self.slist(item, "a predicate declaration")
-            name = self.head(item, "a predicate name")
-            if name in self.predicates:
-                raise self.error(f"duplicate predicate '{name}'", name)
-            predicate = Predicate(str(name), self.typed_list(item[1:], f"parameters of '{name}'",
-                                                             allow_variables=True, distinct=False))
-            self.predicates[name] = predicate
-            result.append(predicate)
-        return tuple(result)
+        return tuple(self.declaration(item, "predicate", self.predicates, Predicate)
+                     for item in section[1:])
+
+    def declaration(self, node: Symbol | SList, what: str, declared: dict,
+                    make: type[Predicate] | type[Function]) -> Predicate | Function:
+        """``(name ?p - type ...)``: a predicate or function ``make(name, parameters)``,
+        entered in ``declared`` (a name declared twice is an error)."""
+        item = self.slist(node, f"a {what} declaration")
+        name = self.head(item, f"a {what} name")
+        if name in declared:
+            raise self.error(f"duplicate {what} '{name}'", name)
+        declared[name] = make(str(name), self.typed_list(item[1:], f"parameters of '{name}'",
+                                                         allow_variables=True, distinct=False))
+        return declared[name]
 
     def functions_section(self, section: SList) -> tuple[Function, ...]:
         result = []
         items = section[1:]
         index = 0
         while index < len(items):
-            item = self.slist(items[index], "a function declaration")
-            name = self.head(item, "a function name")
-            if name in self.functions:
-                raise self.error(f"duplicate function '{name}'", name)
-            function = Function(str(name), self.typed_list(item[1:], f"parameters of '{name}'",
-                                                           allow_variables=True, distinct=False))
-            self.functions[name] = function
-            result.append(function)
+            result.append(self.declaration(items[index], "function", self.functions, Function))
             index += 1
             if index < len(items) and items[index] == "-":     # "- number" result type
                 if index + 1 >= len(items) or items[index + 1] != "number":

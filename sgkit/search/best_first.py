@@ -37,7 +37,7 @@ from math import inf
 
 from ..grounding.task import Operator, State, Task
 from ..heuristics.base import Blind, GoalCount, Heuristic
-from .common import SearchStats, extract_plan
+from .common import SearchStats, extract_plan, new_successors
 from .open_list import AlternatingOpenList
 from .result import Budget, PlanResult
 from .uninformed import cheapest_first
@@ -91,11 +91,7 @@ def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
             return stats.result(reason)
         stats.expanded += 1
         preferred_ops = set(preferred_ops)
-        for op, child in task.successors(state):
-            stats.generated += 1
-            if child in parents:
-                continue
-            parents[child] = (state, op)
+        for op, child in new_successors(task, state, parents, stats):
             if task.is_goal(child):
                 return stats.result("solved", extract_plan(parents, child))
             child_h, child_preferred = h.evaluate(child) if preferred else (h(child), [])

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import time
 
-from ..grounding.task import Operator, State
+from collections.abc import Iterator
+
+from ..grounding.task import Operator, State, Task
 from .result import PlanResult
 
 Parents = dict[State, "tuple[State, Operator] | None"]
@@ -27,6 +29,21 @@ def extract_plan(parents: Parents, state: State) -> list[Operator]:
         step = parents[state]
     plan.reverse()
     return plan
+
+
+def new_successors(task: Task, state: State, parents: Parents,
+                   stats: SearchStats) -> Iterator[tuple[Operator, State]]:
+    """The successors of ``state`` that no state led to before, each recorded in
+    ``parents`` as reached from ``state``; every successor counts as generated.
+
+    What breadth-first and eager greedy search do with a state they expand: both keep the
+    first path to a state (neither reopens one), so ``parents`` doubles as the seen set.
+    """
+    for op, child in task.successors(state):
+        stats.generated += 1
+        if child not in parents:
+            parents[child] = (state, op)
+            yield op, child
 
 
 class SearchStats:

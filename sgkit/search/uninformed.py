@@ -29,7 +29,7 @@ from math import inf
 
 from ..grounding.task import State, Task
 from ..heuristics.base import Heuristic
-from .common import SearchStats, extract_plan
+from .common import SearchStats, extract_plan, new_successors
 from .result import Budget, PlanResult
 
 
@@ -50,11 +50,7 @@ def breadth_first_search(task: Task, budget: Budget | None = None) -> PlanResult
             return stats.result(reason)
         state = frontier.popleft()
         stats.expanded += 1
-        for op, child in task.successors(state):
-            stats.generated += 1
-            if child in parents:
-                continue
-            parents[child] = (state, op)
+        for _, child in new_successors(task, state, parents, stats):
             if task.is_goal(child):
                 return stats.result("solved", extract_plan(parents, child))
             frontier.append(child)
