@@ -53,12 +53,13 @@ from ..grounding.task import Operator, State
 from ..pddl import Domain, Problem
 from ..pddl.model import Atom
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_task
+from ..search.result import Budget
 from ..validate import validate_plan
 from .graphs import ObjectGraph, Vocabulary, object_graph
 from .loss import choice_loss, weighted_bce
 from .models import PLOIGNN, mlp
 from .names import ACTION_GUIDANCE
-from .planners import GuidedResult, threshold_sets
+from .planners import GuidedResult, threshold_sets, until_accepted
 from .scorer import Sample, ScorerModel, TrainConfig, joined, learn, vocabulary_for
 from .threads import one_torch_thread
 
@@ -362,32 +363,30 @@ def action_grounding(domain: Domain, problem: Problem, scorer: OperatorScorer,
     full task's operators, so it holds on the full problem; it is validated there anyway,
     as every guided plan is.
     """
-    start = time.perf_counter()
-    deadline = None if timeout is None else start + timeout
+    budget = Budget(timeout)
     task = ground(domain, problem)
     result = ActionResult(False, reason="failed", objects_total=len(problem.objects),
                           operators_total=len(task.operators),
-                          ground_time=time.perf_counter() - start)
+                          ground_time=time.perf_counter() - budget.start)
     scored = [op for op in task.operators if not op.is_goal_test]
     tests = [op for op in task.operators if op.is_goal_test]
     scoring = time.perf_counter()
     scores = dict(zip((op.name for op in scored), scorer(domain, problem, scored)))
     result.inference_time = time.perf_counter() - scoring
-    for threshold, names in threshold_sets(scores, gamma, scores):
-        if deadline is not None and time.perf_counter() >= deadline:
-            result.reason = "timeout"
-            break
+
+    def attempt(names: set[str], threshold: float) -> bool:
+        """Search the task with the operators named ``names``; True if the plan holds."""
         kept = [op for op in scored if op.name in names] + tests
-        left = None if deadline is None else deadline - time.perf_counter()
         found = solve_task(replace(task, operators=kept, statistics={}), strategy, heuristic,
-                           timeout=left)
+                           timeout=budget.remaining())
         result.add_attempt(found, threshold)
         result.operators_used = len(kept)
         result.kept = frozenset(a for op in kept for a in op.args)   # objects: the kept
         result.objects_used = len(result.kept)                       # operators' arguments
-        if result.accept(found, domain, problem, complete=len(kept) == len(task.operators)):
-            break
-    result.total_time = time.perf_counter() - start
+        return result.accept(found, domain, problem, complete=len(kept) == len(task.operators))
+
+    until_accepted(threshold_sets(scores, gamma, scores), attempt, budget, result)
+    result.total_time = time.perf_counter() - budget.start
     return result
 
 

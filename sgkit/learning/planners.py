@@ -49,7 +49,7 @@ import math
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
-from typing import Protocol
+from typing import Protocol, TypeVar
 
 from ..errors import PDDLError
 from ..grounding.task import Operator
@@ -284,6 +284,9 @@ class _Attempts:
 
 # --- the planners ----------------------------------------------------------------------------
 
+#: What an attempt keeps of the problem: object names, or GNN AG's operator names.
+Kept = TypeVar("Kept")
+
 def threshold_sets(scores: dict[str, float], gamma: float, candidates: Iterable[str],
                    closure: Closure = set, always: Iterable[str] = ()
                    ) -> Iterator[tuple[float, set[str]]]:
@@ -310,6 +313,22 @@ def threshold_sets(scores: dict[str, float], gamma: float, candidates: Iterable[
             k += 1
 
 
+def until_accepted(sets: Iterable[tuple[float, Kept]], attempt: Callable[[Kept, float], bool],
+                   budget: Budget, result: GuidedResult) -> bool:
+    """PLOI's incremental loop (thesis 2.4.2a), which every planner that lowers a threshold
+    shares (:func:`incremental`, :func:`hierarchical`, GNN AG's
+    :func:`~.actions.action_grounding`): ``attempt`` each ``(threshold, kept)`` of ``sets``
+    in turn until one's plan is accepted on the full problem (True) or ``budget`` has run
+    out before the next (False, with ``result.reason`` "timeout")."""
+    for threshold, kept in sets:
+        if budget.out_of_time():
+            result.reason = "timeout"
+            return False
+        if attempt(kept, threshold):
+            return True
+    return False
+
+
 def incremental(domain: Domain, problem: Problem, scores: dict[str, float],
                 *, options: GuideOptions | None = None, **changes) -> GuidedResult:
     """PLOI: thresholds ``gamma ** k`` for k = 1, 2, ... until a plan valid on the full
@@ -317,10 +336,8 @@ def incremental(domain: Domain, problem: Problem, scores: dict[str, float],
     options = _options(options, changes)
     attempts = _Attempts(domain, problem, options)
     closure = support_closure(domain, problem)
-    for threshold, keep in threshold_sets(scores, options.gamma,
-                                          [o.name for o in problem.objects], closure):
-        if attempts.plan(keep, threshold) or attempts.out_of_time():
-            break
+    until_accepted(threshold_sets(scores, options.gamma, [o.name for o in problem.objects],
+                                  closure), attempts.plan, attempts.budget, attempts.result)
     return attempts.result
 
 
@@ -394,10 +411,10 @@ def hierarchical(domain: Domain, problem: Problem, scores: dict[str, float],
     attempts = _Attempts(domain, problem, options)
     closure = support_closure(domain, problem)
     for room in ranked:
-        for threshold, keep in threshold_sets(scores, options.gamma, members[room], closure,
-                                              base):
-            if attempts.plan(keep, threshold) or attempts.out_of_time():
-                return attempts.result
+        sets = threshold_sets(scores, options.gamma, members[room], closure, base)
+        if until_accepted(sets, attempts.plan, attempts.budget, attempts.result) \
+                or attempts.out_of_time():
+            break
         base |= set(members[room])
     return attempts.result
 
