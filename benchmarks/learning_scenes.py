@@ -29,7 +29,9 @@ train tasks of the training houses (Rearrangement(1, 2, 5), Courier(2, 4), Couri
 found on the SCRUB-pruned problem and checked on the full one: the full problems take the
 plain planner up to a minute each, the pruned ones a fraction of a second.
 
-Run ``python benchmarks/learning_scenes.py [--train]``; ``--quick`` is a smoke test. It
+The suites, the training and the methods are :mod:`sgkit.bench.scenes`; this script runs
+them and writes the report. Run ``python benchmarks/learning_scenes.py [--train]``;
+``--quick`` is a smoke test. It
 writes ``benchmarks/learning_scenes.md``, ``benchmarks/figures/learning_scenes-*.png`` and
 ``benchmarks/results/learning_scenes.csv``.
 """
@@ -38,11 +40,9 @@ from __future__ import annotations
 
 import argparse
 import os
-import random
 import shlex
 import sys
 import time
-from dataclasses import dataclass
 from datetime import datetime
 from functools import partial
 from pathlib import Path
@@ -52,135 +52,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
-from tqdm import tqdm  # noqa: E402
 
-from sgkit.bench import reports  # noqa: E402
+from sgkit.bench import experiments, reports  # noqa: E402
 from sgkit.bench.runner import machine  # noqa: E402
-from sgkit.domains import house, sgplan  # noqa: E402
-from sgkit.domains.house.tasks import house_name, house_seed, shared_house, targets  # noqa: E402
-from sgkit.bench import experiments  # noqa: E402
-from sgkit.learning.guidance import knn_scorer, pruning_scorer, random_scorer  # noqa: E402
-from sgkit.learning.labels import plan_objects, pruned_plan_objects  # noqa: E402
-from sgkit.learning.training import TrainConfig, TrainedModel, train  # noqa: E402
+from sgkit.bench.scenes import (CONFIG, SGPLAN_TRAIN_PER_TYPE, Scenes, house_suite,  # noqa: E402
+                                measure, sgplan_suite, train_checkpoint)
+from sgkit.domains import sgplan  # noqa: E402
+from sgkit.learning.training import TrainedModel  # noqa: E402
 from sgkit.paths import models_dir  # noqa: E402
-from sgkit.pddl import Domain, Problem  # noqa: E402
 from sgkit.viz.plots import save_figure  # noqa: E402
 
 NAME = "learning_scenes"
 ROOT = Path(__file__).resolve().parent.parent
 # Tables of this report: the index's name heads its column, numbers to 3 places.
 markdown = partial(reports.markdown, digits=3, corner=None)
-SEED = 0
-CONFIG = TrainConfig(model="gnn", hidden=32, steps=3, epochs=200, patience=20, seed=SEED)
 CHECKPOINTS = {"house": "ploi-house.pt", "sgplan": "ploi-sgplan.pt"}
 LEARNED = ("PLOI", "PLOI hierarchical", "PLOI goal agenda")
-# SGPlan train tasks per task type. Labelling is fast (plans on rooms take milliseconds), and
-# with 6 a type (42 tasks) PLOI needed 7.0 attempts on average; with 30 (210 tasks), 3.8.
-SGPLAN_TRAIN_PER_TYPE = 30
-
-
-# --- the problems ---------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class Scenes:
-    """One suite: a domain, its test problems with their task types, its training problems."""
-
-    name: str
-    domain: Domain
-    test: list[Problem]
-    task_type: dict[str, str]          # test problem name -> task type
-    train: list[Problem]
-
-
-def sgplan_suite(per_type: int, train_per_type: int, codes: tuple[str, ...]) -> Scenes:
-    """Test-unseen: the first ``per_type`` tasks of each type; train: the first train ones."""
-    def problems(split: str, count: int) -> list[tuple[str, Problem]]:
-        specs = [sgplan.make_spec(SEED, split, code, i) for code in codes for i in range(count)]
-        return [(spec.task_type, sgplan.task_problem(spec)) for spec in specs]
-    test = problems("test-unseen", per_type)
-    return Scenes("SGPlan test-unseen", sgplan.sgplan_domain(), [p for _, p in test],
-                  {p.name: code for code, p in test},
-                  [p for _, p in problems("train", train_per_type)])
-
-
-def rearrangement(split: str, index: int, k: int) -> Problem:
-    """Rearrangement(k) in house ``index`` (mod the split's houses) of ``split``.
-
-    The default house task set stops at k = 5; this draws a start and k moves the way
-    :func:`sgkit.domains.house.make_spec` does, from a seed string naming the task.
-    """
-    number = index % house.HOUSES[split]
-    home = shared_house(house_name(split, number), split, house_seed(SEED, split, number))
-    rng = random.Random(f"{NAME}/{SEED}/{split}/rearrangement-{k}/{index}")
-    start = rng.choice(home.nodes("place"))
-    options = targets(home)
-    items = rng.sample([i for i in home.nodes("object") if options[i]], k)
-    moves = tuple((item, rng.choice(options[item])) for item in items)
-    return house.house_problem(home, start, moves, 1,
-                               f"{split}-rearrangement-{k}-{index:03d}")
-
-
-def house_suite(rearrangements: int, couriers: int, train_per_type: int, k: int = 10,
-                courier: str = "courier-3-6") -> Scenes:
-    """Test houses: Rearrangement(k) tasks and default Courier tasks; train: the default
-    train tasks of every type."""
-    test = [(f"Rearrangement({k})", rearrangement("test", i, k)) for i in range(rearrangements)]
-    test += [(house.TASK_TYPES[courier].title,
-              house.task_problem(house.make_spec(SEED, "test", courier, i)))
-             for i in range(couriers)]
-    train_specs = [house.make_spec(SEED, "train", kind, i) for kind in house.TASK_TYPES
-                   for i in range(train_per_type)]
-    return Scenes("Houses", house.house_domain(), [p for _, p in test],
-                  {p.name: kind for kind, p in test},
-                  [house.task_problem(s) for s in train_specs])
-
-
-# --- training -------------------------------------------------------------------------------
-
-def label(domain: Domain, problem: Problem, via_pruning: bool) -> set[str]:
-    """Plan labels (the objects a plan acts on, and the goal's); ``via_pruning`` finds the
-    plan on the SCRUB-pruned problem and checks it on the full problem first."""
-    return pruned_plan_objects(domain, problem) if via_pruning else plan_objects(domain, problem)
-
-
-def train_checkpoint(scenes: Scenes, path: Path, via_pruning: bool, epochs: int) -> dict:
-    """Label the suite's training problems, train PLOI's GNN, save it; the figures."""
-    load = os.getloadavg()[0]
-    start = time.perf_counter()
-    examples = [(scenes.domain, p, label(scenes.domain, p, via_pruning))
-                for p in tqdm(scenes.train, desc=f"labels for {path.name}", unit="problem")]
-    labelled = time.perf_counter()
-    config = TrainConfig(**{**CONFIG.__dict__, "epochs": epochs})
-    model = train(examples, config)
-    model.save(path)
-    return {"checkpoint": path.name, "problems": len(examples),
-            "label_s": labelled - start, "train_s": time.perf_counter() - labelled,
-            "epochs": len(model.history), "load": load}
-
-
-# --- the methods ----------------------------------------------------------------------------
-
-def methods(model: TrainedModel, gamma: float) -> dict[str, experiments.Method]:
-    return {
-        "plain": experiments.plain(),
-        "SCRUB": experiments.pruned(),
-        "random": experiments.guided(random_scorer(SEED), gamma=gamma),
-        "K-NN": experiments.guided(knn_scorer(), gamma=gamma),
-        "PLOI": experiments.guided(model.scores, gamma=gamma),
-        "PLOI hierarchical": experiments.guided(model.scores, "hierarchical", gamma=gamma),
-        "PLOI goal agenda": experiments.agenda(model.scores, gamma=gamma),
-        "SCRUB goal agenda": experiments.agenda(pruning_scorer(), gamma=gamma),
-    }
-
-
-def measure(scenes: Scenes, model: TrainedModel, gamma: float, timeout: float) -> pd.DataFrame:
-    load = os.getloadavg()[0]
-    rows = experiments.run(methods(model, gamma), scenes.domain, scenes.test, timeout)
-    rows.insert(0, "suite", scenes.name)
-    rows.insert(2, "task_type", rows["problem"].map(scenes.task_type))
-    rows.insert(4, "objects", rows["objects_total"])
-    rows["load"] = load
-    return rows
 
 
 # --- the report -----------------------------------------------------------------------------

@@ -12,7 +12,7 @@ from dataclasses import replace
 import pytest
 
 from sgkit.domains import house, sgplan
-from sgkit.bench import experiments
+from sgkit.bench import experiments, scenes
 from sgkit.learning.guidance import knn_scorer, label_scorer, pruning_scorer
 from sgkit.learning.planners import agenda, goal_agenda, hierarchical, incremental
 from sgkit.learning.training import TrainedModel
@@ -117,8 +117,8 @@ def test_the_scrub_method_plans_once_on_the_pruned_problem(house_task):
 
 # --- the benchmark script ---------------------------------------------------------------------
 
-def test_rearrangement_tasks_are_reproducible_and_in_the_test_houses(script):
-    first, again = script.rearrangement("test", 3, 10), script.rearrangement("test", 3, 10)
+def test_rearrangement_tasks_are_reproducible_and_in_the_test_houses():
+    first, again = scenes.rearrangement("test", 3, 10), scenes.rearrangement("test", 3, 10)
     assert first == again
     assert len(agenda(first.goal)) == 10
     assert len({atom.args[0] for atom in agenda(first.goal)}) == 10     # ten distinct items

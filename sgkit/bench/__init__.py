@@ -24,6 +24,8 @@ Fast Downward side by side, one module per part of the job:
   thesis's summary columns;
 * ``blocks_large`` and ``blocks_gat``: thesis 4.2.1's and 4.2.2's Blocks experiments
   (Tables 7-8 and Figure 19; Tables 9-11), which ``benchmarks/learning_blocks_*.py`` run;
+* ``scenes``: the same comparison on scene graphs (SGPlan test-unseen tasks and houses),
+  which ``benchmarks/learning_scenes.py`` runs;
 * ``cli``: ``sgkit bench run`` and ``sgkit bench report``.
 
 In a notebook::
