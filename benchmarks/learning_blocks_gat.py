@@ -58,12 +58,11 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pandas as pd
-import torch
 
 from sgkit.bench import experiments, reports, thesis_numbers
 from sgkit.bench.blocks_gat import (FD, INCREMENTAL, action_baselines, load_models, measure,
-                                    methods, per_problem, predictions, suite, table9,
-                                    train_all)
+                                    methods, per_problem, predictions, same_weights, suite,
+                                    table9, train_all)
 from sgkit.bench.runner import machine
 from sgkit.learning.actions import ActionModel
 from sgkit.learning.training import TrainedModel
@@ -131,11 +130,6 @@ def labels_section(path: Path, models: dict[str, TrainedModel]) -> str:
             "plan's objects, where the labels are a subset of the plan labels by construction. "
             f"Sets per problem: `results/{NAME}-labels.csv`. {weights}\n"
             + (WHY_IDENTICAL if same_sets == len(frame) else ""))
-
-
-def same_weights(first: TrainedModel, second: TrainedModel) -> bool:
-    a, b = first.network.state_dict(), second.network.state_dict()
-    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
 
 
 def totals(frame: pd.DataFrame, title: str) -> str:

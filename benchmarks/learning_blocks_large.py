@@ -81,9 +81,10 @@ import pandas as pd  # noqa: E402
 from sgkit.bench import experiments, reports, thesis_numbers  # noqa: E402
 from sgkit.bench.blocks_large import (CHECKPOINTS, CONFIG, FD_ORACLE, FD_PLAIN,  # noqa: E402
                                       FD_PLOI, KS, ORACLE, PDDLGYM_CHECKPOINT, PEER, QUICK_KS,
-                                      load_models, measure, measure_pddlgym, pddlgym_suite,
-                                      per_problem, ploi_checks, ratios, same_problems, suite,
-                                      thesis_ratio, train_all, where_time_goes, with_cpu)
+                                      load_models, measure, measure_pddlgym, pddlgym_checks,
+                                      pddlgym_suite, per_problem, ratios, same_problems,
+                                      suite, suite_a_checks, thesis_ratio, train_all,
+                                      where_time_goes, with_cpu)
 from sgkit.bench.runner import machine  # noqa: E402
 from sgkit.learning.suites import PLOI_SUITE  # noqa: E402
 from sgkit.paths import models_dir  # noqa: E402
@@ -107,20 +108,7 @@ def check_table(title: str, checks: list[tuple[str, bool, str]]) -> str:
 
 def targets(summary: pd.DataFrame) -> tuple[str, pd.DataFrame]:
     """Issue 5's targets for PLOI, checked against this run: text and the ratios."""
-    mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
-    checks = ploi_checks(summary)
-    checks.insert(2, (">= 20x faster than the plain planner", mean["plain"] / mean["PLOI"] >= 20,
-                      f"{mean['plain'] / mean['PLOI']:.1f}x "
-                      f"(CPU time: {cpu['plain'] / cpu['PLOI']:.1f}x)"))
-    if FD_PLAIN in mean.index:
-        checks.append(("also: >= 20x faster than plain FD, the thesis's "
-                       "baseline", mean[FD_PLAIN] / mean["PLOI"] >= 20,
-                       f"{mean[FD_PLAIN] / mean['PLOI']:.1f}x"))
-        checks.append(("also, FD on both sides: PLOI over FD >= 20x faster "
-                       "than plain FD",
-                       mean[FD_PLAIN] / mean[FD_PLOI] >= 20,
-                       f"{mean[FD_PLAIN] / mean[FD_PLOI]:.1f}x"))
-    return check_table("target (PLOI on suite a)", checks), ratios(summary)
+    return check_table("target (PLOI on suite a)", suite_a_checks(summary)), ratios(summary)
 
 
 def findings(rows: pd.DataFrame) -> str:
@@ -195,14 +183,7 @@ def pddlgym_section(args: argparse.Namespace, rows: pd.DataFrame, out: Path,
                     loads: tuple[tuple[float, ...], tuple[float, ...]], elapsed: float) -> str:
     """Table 7 on PDDLGym's manyblockssmallpiles: its heading, run, tables and checks."""
     summary = with_cpu(rows)
-    checks = ploi_checks(summary)
-    valid, solved = int(summary["valid plans"].sum()), int(summary["solved"].sum())
-    checks.append(("every plan valid on the full problem (all methods)", valid == solved,
-                   f"{valid} of {solved}"))
-    if FD_PLAIN in summary.index:
-        fd, ploi = summary["time mean (s)"][FD_PLAIN], summary["time mean (s)"]["PLOI"]
-        checks.append(("beside the issue: >= 20x faster than plain FD", fd / ploi >= 20,
-                       f"{fd / ploi:.1f}x"))
+    checks = pddlgym_checks(summary)
     methods = list(rows["method"].unique())
     save_figure(table_7_times(rows, [m for m in methods if m != FD_PLOI]).figure,
                 out / "figures" / f"{PDDLGYM_NAME}-table7.png")

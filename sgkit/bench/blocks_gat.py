@@ -7,8 +7,9 @@ attributes (GAT-Spatial, 3.2.4), beside plain planners, random and K-NN guidance
 action baselines of :mod:`sgkit.learning.actions`. This module holds the experiment, so a
 notebook can run any part of it: the checkpoints and how each is trained
 (:data:`CHECKPOINTS`, :func:`train_all`), Table 9's rows as methods (:func:`methods`), the
-measurement (:func:`measure`), what the models predict (:func:`predictions`) and the
-thesis's tables beside ours (:func:`table9`, :func:`per_problem`).
+measurement (:func:`measure`), what the models predict (:func:`predictions`,
+:func:`same_weights`) and the thesis's tables beside ours (:func:`table9`,
+:func:`per_problem`).
 ``benchmarks/learning_blocks_gat.py`` runs it and writes the report.
 """
 
@@ -21,6 +22,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pandas as pd
+import torch
 
 from ..learning import actions, labels
 from ..learning.actions import ActionModel
@@ -206,6 +208,13 @@ def load_models(folder: Path) -> dict[str, TrainedModel | ActionModel]:
         reader = ActionModel if isinstance(checkpoint, ActionCheckpoint) else TrainedModel
         loaded[checkpoint.name] = reader.load(path)
     return loaded
+
+
+def same_weights(first: TrainedModel, second: TrainedModel) -> bool:
+    """Whether two checkpoints hold the same network, weight for weight (GAT and GAT-Regr
+    do when their labels coincide: same labels, config and seed)."""
+    a, b = first.network.state_dict(), second.network.state_dict()
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
 
 
 def methods(models: dict[str, TrainedModel | ActionModel], gamma: float,

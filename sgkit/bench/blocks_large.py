@@ -8,7 +8,8 @@ objects, and Figure 19 plans once with the top-K objects. Table 7 also runs on P
 notebook can run any part of it: the checkpoints and how they are trained
 (:data:`CHECKPOINTS`, :data:`CONFIG`, :func:`train_checkpoint`), the rows as methods
 (:func:`table7_methods`, :func:`top_k_total`), the measurement (:func:`measure`) and the
-tables built from its rows (:func:`per_problem`, :func:`with_cpu`, :func:`where_time_goes`).
+tables built from its rows (:func:`per_problem`, :func:`with_cpu`, :func:`where_time_goes`)
+and the targets they are checked against (:func:`suite_a_checks`, :func:`pddlgym_checks`).
 ``benchmarks/learning_blocks_large.py`` runs it and writes the report.
 """
 
@@ -278,6 +279,41 @@ def ploi_checks(summary: pd.DataFrame) -> list[tuple[str, bool, str]]:
         (">= 20x faster than random guidance", mean["random"] / mean["PLOI"] >= 20,
          f"{mean['random'] / mean['PLOI']:.1f}x (CPU time: {cpu['random'] / cpu['PLOI']:.1f}x)"),
     ]
+
+
+def suite_a_checks(summary: pd.DataFrame) -> list[tuple[str, bool, str]]:
+    """Issue 5's targets for PLOI on suite a (Table 7's summary, :func:`with_cpu`): those of
+    :func:`ploi_checks`, 20x faster than the plain planner, and, when Fast Downward ran,
+    20x faster than plain FD, with FD planning PLOI's problems too; (target, met, measured)."""
+    mean, cpu = summary["time mean (s)"], summary["CPU mean (s)"]
+    checks = ploi_checks(summary)
+    checks.insert(2, (">= 20x faster than the plain planner", mean["plain"] / mean["PLOI"] >= 20,
+                      f"{mean['plain'] / mean['PLOI']:.1f}x "
+                      f"(CPU time: {cpu['plain'] / cpu['PLOI']:.1f}x)"))
+    if FD_PLAIN in mean.index:
+        checks.append(("also: >= 20x faster than plain FD, the thesis's "
+                       "baseline", mean[FD_PLAIN] / mean["PLOI"] >= 20,
+                       f"{mean[FD_PLAIN] / mean['PLOI']:.1f}x"))
+        checks.append(("also, FD on both sides: PLOI over FD >= 20x faster "
+                       "than plain FD",
+                       mean[FD_PLAIN] / mean[FD_PLOI] >= 20,
+                       f"{mean[FD_PLAIN] / mean[FD_PLOI]:.1f}x"))
+    return checks
+
+
+def pddlgym_checks(summary: pd.DataFrame) -> list[tuple[str, bool, str]]:
+    """The targets of Table 7 on PDDLGym's problems (issue 11): those of
+    :func:`ploi_checks`, every method's plans valid, and, beside the issue, 20x faster than
+    plain FD when it ran; (target, met, measured)."""
+    checks = ploi_checks(summary)
+    valid, solved = int(summary["valid plans"].sum()), int(summary["solved"].sum())
+    checks.append(("every plan valid on the full problem (all methods)", valid == solved,
+                   f"{valid} of {solved}"))
+    if FD_PLAIN in summary.index:
+        fd, ploi = summary["time mean (s)"][FD_PLAIN], summary["time mean (s)"]["PLOI"]
+        checks.append(("beside the issue: >= 20x faster than plain FD", fd / ploi >= 20,
+                       f"{fd / ploi:.1f}x"))
+    return checks
 
 
 def thesis_ratio(row: str | None) -> float:
