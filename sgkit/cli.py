@@ -505,8 +505,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.arguments = rest
     elif rest:
         parser.error(f"unrecognized arguments: {' '.join(rest)}")
-    else:                                       # what `bench run` records in its store
-        args.arguments = list(sys.argv[1:] if argv is None else argv)[2:]
+    else:                               # as given: `bench run` records it in its store
+        args.command_line = list(sys.argv[1:] if argv is None else argv)
     run: Callable[[argparse.Namespace], int] = args.run
     stop = (lambda limit: _exit_now(_report_limit(args, limit))) if argv is None else None
     try:

@@ -2,9 +2,9 @@
 
 The command line promises one line on stderr and exit code 2 for bad input. argparse's own
 error prints the whole usage block first (nine lines for a misspelt ``--search``), so every
-parser of sgkit (``sgkit.cli``, ``sgkit.bench.cli``, ``sgkit train``) is a :class:`Parser`,
-whose error is one line that names the option (argparse's messages start with
-``argument --name:``). The option types here keep the checks in one place: a limit must be
+parser of sgkit (``sgkit.cli``'s, each of its subcommands', ``sgkit bench``'s among them,
+and ``sgkit train``'s) is a :class:`Parser`, whose error is one line that names the option
+(argparse's messages start with ``argument --name:``). The option types here keep the checks in one place: a limit must be
 positive, and an ``--out`` path gets its parent folders created (one behaviour for every
 ``--out``: the same as ``mkdir -p``), or a one-line error when they cannot be. The exit
 codes and the limit options (:func:`add_limits`) are here too, so that every command

@@ -92,7 +92,8 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
 
 def bench_run_command(args: argparse.Namespace) -> int:
     """``sgkit bench run``: plan, say what will run, run what the store lacks, summarise.
-    ``args.arguments`` (the options after ``bench run``) go into the store's session line."""
+    The options after ``bench run`` in ``args.command_line`` go into the store's session
+    line."""
     from ..learning.suites import TASKOGRAPHY_TRAIN
     from .cluster import ClusterUnavailable, dask_results
     from .runner import local_results, plan_runs, run_benchmark
@@ -149,8 +150,8 @@ def bench_run_command(args: argparse.Namespace) -> int:
                 "memory_mb": args.memory, "tasks": len(tasks)}
     with hold:
         try:
-            summary = run_benchmark(runs, store, dispatch, args.arguments, not args.quiet,
-                                    settings)
+            summary = run_benchmark(runs, store, dispatch, args.command_line[2:],
+                                    not args.quiet, settings)
         except ClusterUnavailable as error:
             print(f"sgkit bench run: {error}", file=sys.stderr)
             return EXIT_BAD_INPUT
