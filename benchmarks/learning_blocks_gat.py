@@ -56,7 +56,6 @@ from datetime import datetime
 from functools import partial
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import pandas as pd
 
 from sgkit.bench import experiments, reports, thesis_numbers
@@ -67,7 +66,7 @@ from sgkit.bench.runner import machine
 from sgkit.learning.actions import ActionModel
 from sgkit.learning.training import TrainedModel
 from sgkit.paths import models_dir
-from sgkit.viz.plots import figure_20, save_figure
+from sgkit.viz.plots import figure_20, save_figure, table_10_times
 
 ROOT = Path(__file__).resolve().parent.parent
 # Tables of this report: the index's name heads its column, numbers to 3 places.
@@ -89,24 +88,6 @@ leaves irrelevant objects labelled positive, the noise its regression labels rem
 
 
 # --- the report -----------------------------------------------------------------------------
-
-def times_plot(rows: pd.DataFrame, path: Path) -> None:
-    """Table 10 as a plot: time per test problem, one line per method (failures left out)."""
-    figure, axes = plt.subplots(figsize=(10, 5))
-    axes.set_prop_cycle(color=plt.cm.tab20.colors)    # a colour each for a dozen methods
-    problems = list(dict.fromkeys(rows["problem"]))
-    for method, group in rows.groupby("method", sort=False):
-        solved = group[group.solved].set_index("problem")["time_s"]
-        xs = [i + 1 for i, p in enumerate(problems) if p in solved.index]
-        axes.plot(xs, [solved[problems[x - 1]] for x in xs], marker="o", label=method)
-    sizes = rows.drop_duplicates("problem").set_index("problem")["objects_total"]
-    axes.set_xticks(range(1, len(problems) + 1),
-                    [f"T{i + 1}\n{sizes[p]} blocks" for i, p in enumerate(problems)])
-    axes.set(xlabel="test problem", ylabel="time (s, inference + planning)",
-             yscale="log", title="Time per test problem (solved runs)")
-    axes.legend(fontsize=8)
-    save_figure(figure, path)
-
 
 def labels_section(path: Path, models: dict[str, TrainedModel]) -> str:
     """How the labellers compared on the training problems, and what that did to GAT-Regr."""
@@ -326,7 +307,7 @@ def main(argv: list[str] | None = None) -> int:
     rows.insert(2, "blocks", rows["objects_total"])
     rows.to_csv(args.out / "results" / f"{NAME}.csv", index=False)
     save_figure(figure_20(rows)[0].figure, args.out / "figures" / f"{NAME}-figure20.png", 110)
-    times_plot(rows, args.out / "figures" / f"{NAME}-times.png")
+    save_figure(table_10_times(rows).figure, args.out / "figures" / f"{NAME}-times.png")
     text = report(args, rows, objects, relations, baselines, models, training, loads,
                   args.out, seconds)
     (args.out / f"{NAME}.md").write_text(text)

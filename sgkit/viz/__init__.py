@@ -11,7 +11,8 @@ same way and none of them defines code another one needs:
   :func:`scene_picture`, a still 3D picture with matplotlib;
 * ``plots``: :func:`expansions_chart`, :func:`plan_time_chart`, :func:`training_curves`
   and :func:`grouped_bars`, the planning diagnostics, and the learning experiments'
-  figures :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`.
+  figures :func:`table_7_times`, :func:`figure_19`, :func:`figure_20` and
+  :func:`table_10_times`.
 
 ``import sgkit.viz`` stays light: matplotlib and meshcat are imported only when one of
 their functions is first asked for (:func:`sgkit.lazy.lazy_names`).
@@ -28,7 +29,7 @@ _LAZY = {
     "show_scene": "scene3d", "scene_picture": "scene3d",
     "expansions_chart": "plots", "plan_time_chart": "plots", "training_curves": "plots",
     "grouped_bars": "plots", "table_7_times": "plots", "figure_19": "plots",
-    "figure_20": "plots", "save_figure": "plots",
+    "figure_20": "plots", "table_10_times": "plots", "save_figure": "plots",
 }
 
 __all__ = ["show_source", *_LAZY]

@@ -9,7 +9,8 @@ new figure, and returning the axes.
 
 The learning experiments' figures (thesis 4.2) are here too, drawn from the rows of
 :func:`sgkit.bench.experiments.run` so that a script and a notebook reading its results
-draw the same picture: :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`;
+draw the same picture: :func:`table_7_times`, :func:`figure_19`, :func:`figure_20` and
+:func:`table_10_times`;
 :func:`save_figure` writes one to a file.
 """
 
@@ -226,6 +227,26 @@ def figure_20(rows: "pd.DataFrame", axes: Sequence[Axes] | None = None) -> Seque
     right.legend(fontsize=7, loc="lower left")
     left.figure.suptitle("Figure 20: sgkit's methods (colours) and the thesis's (crosses)")
     return axes
+
+
+def table_10_times(rows: "pd.DataFrame", ax: Axes | None = None) -> Axes:
+    """Thesis Table 10 as a plot: each method's time on each test problem (solved runs
+    only), one line per method, on a log scale; the problems in their order, named by size.
+    """
+    ax = _axes(ax, (10.0, 5.0))
+    ax.set_prop_cycle(color=plt.cm.tab20.colors)      # a colour each for a dozen methods
+    problems = list(dict.fromkeys(rows["problem"]))
+    for method, group in rows.groupby("method", sort=False):
+        solved = group[group.solved].set_index("problem")["time_s"]
+        xs = [i + 1 for i, p in enumerate(problems) if p in solved.index]
+        ax.plot(xs, [solved[problems[x - 1]] for x in xs], marker="o", label=method)
+    sizes = rows.drop_duplicates("problem").set_index("problem")["objects_total"]
+    ax.set_xticks(range(1, len(problems) + 1),
+                  [f"T{i + 1}\n{sizes[p]} blocks" for i, p in enumerate(problems)])
+    ax.set(xlabel="test problem", ylabel="time (s, inference + planning)",
+           yscale="log", title="Time per test problem (solved runs)")
+    ax.legend(fontsize=8)
+    return ax
 
 
 def save_figure(figure: Figure, path: Path, dpi: int = 120) -> Path:
