@@ -177,6 +177,8 @@ def work_plan(runs: list, done: set, tasks: int, jobs: int, store: "Store") -> s
     time of each planner's runs already in the store, or, for planners it has none of, in
     the committed sample (``benchmarks/results/sgplan_sample.jsonl``), when there is one.
     """
+    from .store import Store
+
     todo = [run for run in runs if run.key not in done]
     names = list(dict.fromkeys(run.planner.name for run in runs))
     limit = max((run.timeout for run in runs), default=0.0)
@@ -185,8 +187,6 @@ def work_plan(runs: list, done: set, tasks: int, jobs: int, store: "Store") -> s
             f"{', '.join(names)}), {len(runs) - len(todo)} already in {store.path}; "
             f"{len(todo)} to do, {jobs} at a time, {limit:g} s limit each: at most "
             f"{_duration(bound)}")
-    from .store import Store
-
     means = _mean_wall_times(store.results())
     sample = SAMPLE_STORE if SAMPLE_STORE.is_file() else None
     if sample is not None and any(run.planner.name not in means for run in todo):
