@@ -27,6 +27,8 @@ Fast Downward side by side, one module per part of the job:
 * ``speed`` and ``start_up``: issues 2 and 12's planner speed comparison with pyperplan
   and Fast Downward on PDDL files, whole processes, and the compiled heuristics' cold and
   warm start (``benchmarks/planner_speed.py`` runs them);
+* ``scenes``: the same comparison on scene graphs (SGPlan test-unseen tasks and houses),
+  which ``benchmarks/learning_scenes.py`` runs;
 * ``cli``: ``sgkit bench run`` and ``sgkit bench report``.
 
 In a notebook::
@@ -40,12 +42,19 @@ In a notebook::
     reports.completion(reports.results_frame(store.results()))
 """
 
-from . import reports
-from .planners import PLANNERS, Planner, planners
-from .runner import Run, local_results, plan_runs, run_benchmark, run_one
-from .store import Store
-from .tasks import BenchTask, load_tasks, select, stratified_sample
+from ..lazy import lazy_names
 
-__all__ = ["BenchTask", "PLANNERS", "Planner", "Run", "Store", "load_tasks", "local_results",
-           "plan_runs", "planners", "reports", "run_benchmark", "run_one", "select",
-           "stratified_sample"]
+#: Each public name and the module defining it: pandas and networkx (the stores, reports
+#: and tasks) load on first use, so ``sgkit``'s parser can hold ``sgkit bench``'s options.
+#: (``sgkit.bench.planners`` is the module, like every submodule; its ``planners`` picks
+#: planners by name.)
+_LAZY = {
+    "reports": "reports", "PLANNERS": "planners", "Planner": "planners", "Run": "runner",
+    "local_results": "runner", "plan_runs": "runner", "run_benchmark": "runner",
+    "run_one": "runner",
+    "Store": "store", "BenchTask": "tasks", "load_tasks": "tasks", "select": "tasks",
+    "stratified_sample": "tasks",
+}
+
+__all__ = sorted(_LAZY)
+__getattr__, __dir__ = lazy_names(__name__, _LAZY)

@@ -11,16 +11,16 @@ same way and none of them defines code another one needs:
   :func:`scene_picture`, a still 3D picture with matplotlib;
 * ``plots``: :func:`expansions_chart`, :func:`plan_time_chart`, :func:`training_curves`
   and :func:`grouped_bars`, the planning diagnostics, and the learning experiments'
-  figures :func:`table_7_times`, :func:`figure_19` and :func:`figure_20`.
+  figures :func:`table_7_times`, :func:`figure_19`, :func:`figure_20` and
+  :func:`table_10_times`.
 
 ``import sgkit.viz`` stays light: matplotlib and meshcat are imported only when one of
-their functions is first asked for.
+their functions is first asked for (:func:`sgkit.lazy.lazy_names`).
 """
 
 from __future__ import annotations
 
-import importlib
-
+from ..lazy import lazy_names
 from .source import show_source
 
 _LAZY = {
@@ -29,20 +29,8 @@ _LAZY = {
     "show_scene": "scene3d", "scene_picture": "scene3d",
     "expansions_chart": "plots", "plan_time_chart": "plots", "training_curves": "plots",
     "grouped_bars": "plots", "table_7_times": "plots", "figure_19": "plots",
-    "figure_20": "plots", "save_figure": "plots",
+    "figure_20": "plots", "table_10_times": "plots", "save_figure": "plots",
 }
 
 __all__ = ["show_source", *_LAZY]
-
-
-def __getattr__(name: str):
-    """Import a drawing function's module the first time the function is asked for."""
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_names(__name__, _LAZY)
