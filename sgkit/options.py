@@ -37,23 +37,23 @@ class Parser(argparse.ArgumentParser):
 
 
 def add_limits(parser: argparse.ArgumentParser, seconds: float | None,
-               flag: str = "--timeout", memory: bool = True) -> None:
+               flag: str = "--timeout", memory_flag: str = "--memory") -> None:
     """The limit options of a command: a wall-clock limit (``args.time_limit``) and a memory
     bound (``args.memory_limit``), enforced by :func:`sgkit.limits.bounded` around the whole
     command. ``seconds=None``: no wall-clock limit unless one is given (long commands:
-    ``bench run``, ``train``, ``sgplan generate``). ``memory=False`` for a command whose
-    work runs in child processes that have their own bound (``bench run --memory``)."""
+    ``bench run``, ``train``, ``sgplan generate``). A command whose work runs in child
+    processes with limits of their own (``bench run --timeout/--memory``, per run) names its
+    whole-command limits otherwise: ``--total-timeout``, ``--total-memory``."""
     default = "none" if seconds is None else f"{seconds:g} s"
     parser.add_argument(flag, dest="time_limit", type=positive_float, default=seconds,
                         metavar="SECONDS",
                         help="wall-clock limit of the whole command, reading, parsing and "
                              f"grounding included (default: {default}); reached: exit 1 "
                              "with the reason")
-    if memory:
-        parser.add_argument("--memory", dest="memory_limit", type=megabytes,
-                            default=DEFAULT_MEMORY_MB, metavar="MB",
-                            help="memory the command may add to its address space (default "
-                                 f"{DEFAULT_MEMORY_MB} MB); reached: exit 1 with the reason")
+    parser.add_argument(memory_flag, dest="memory_limit", type=megabytes,
+                        default=DEFAULT_MEMORY_MB, metavar="MB",
+                        help="memory the command may add to its address space (default "
+                             f"{DEFAULT_MEMORY_MB} MB); reached: exit 1 with the reason")
 
 
 def positive_int(text: str) -> int:

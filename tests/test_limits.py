@@ -144,9 +144,12 @@ def test_every_command_has_a_time_limit_and_a_memory_bound():
             "blocks generate", "train", "bench run", "bench report"} <= set(found)
     for name, dests in found.items():
         assert "time_limit" in dests, name
-        if name != "bench run":                    # its runs have --memory, in their process
-            assert dests.get("memory_limit") == "--memory", name
+        assert "memory_limit" in dests, name
+        if name != "bench run":
+            assert dests["memory_limit"] == "--memory", name
+    # bench run's --timeout and --memory are each run's, in the run's own process
     assert found["bench run"]["time_limit"] == "--total-timeout"
+    assert found["bench run"]["memory_limit"] == "--total-memory"
     assert found["bench run"]["memory"] == "--memory"
 
 

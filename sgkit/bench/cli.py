@@ -10,8 +10,9 @@ limits and turns a :class:`~sgkit.errors.UsageError` into one line and exit code
 Exit codes are ``sgkit``'s (:mod:`sgkit.options`): 0 done, 1 stopped at
 ``--total-timeout``, 2 bad input (one line on stderr), 130 interrupted (what was finished
 is in the store; run the same command again to resume). Each run has its own limits
-(``--timeout``, ``--memory``, enforced in its own process); the whole command has none
-unless ``--total-timeout`` is given, since a benchmark legitimately runs for hours.
+(``--timeout``, ``--memory``, enforced in its own process). The command itself has a
+memory bound too (``--total-memory``, the default of every command), but no wall-clock
+limit unless ``--total-timeout`` is given, since a benchmark legitimately runs for hours.
 """
 
 from __future__ import annotations
@@ -87,7 +88,7 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheduler", default=None,
                         help="dispatch through the Dask scheduler at this address")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    add_limits(parser, None, flag="--total-timeout", memory=False)
+    add_limits(parser, None, flag="--total-timeout", memory_flag="--total-memory")
 
 
 def bench_run_command(args: argparse.Namespace) -> int:
