@@ -218,6 +218,14 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     problem keeps), and everything the scene graph says these and the given objects need
     (rules 2 and 3 of :mod:`sgkit.scenegraph.prune`): their ancestors, the doors on the way
     to their rooms, their class objects. For any other problem the set is returned as it is.
+
+    Unlike SCRUB (:func:`sgkit.scenegraph.prune.prune`), it does not add the resources tied
+    to no scene object, the slots of a Taskography courier's bag: those are scored like any
+    other object, so they join when the threshold reaches their score. Each slot multiplies
+    the ground stow actions (a three-slot stow has slots cubed ground operators per item:
+    1,440 of the 1,507 ground operators of a Courier(10, 10) problem's first agenda step,
+    ``taskographyv3tiny10bagslots10`` problem 35), and a plan needs none of them when the
+    robot carries the item in its hand, as it can for one goal fact at a time.
     """
     try:
         hierarchy = prune.hierarchy_of(domain)
@@ -236,7 +244,7 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
         kept = prune.reachable(set(keep) | always, needs)
         doors = prune.door_paths(kept, agents, parents, problem, hierarchy)
         kept = prune.reachable(kept | doors, needs)
-        return kept | prune.attribute_objects(kept, in_scene, problem)
+        return kept | prune.attribute_objects(kept, in_scene, problem, untied=False)
     return closure
 
 

@@ -245,12 +245,14 @@ def reachable(nodes: set[str], edges: dict[str, list[str]]) -> set[str]:
     return found
 
 
-def attribute_objects(keep: set[str], in_scene: set[str], problem: Problem) -> set[str]:
+def attribute_objects(keep: set[str], in_scene: set[str], problem: Problem,
+                      untied: bool = True) -> set[str]:
     """The objects outside the scene graph that belong with what is kept.
 
     An object in no support fact (not in ``in_scene``, :func:`scene_nodes`) is an
     attribute (a class such as ``appletype``) or a resource (a slot of the bag): kept when
-    a fact ties it to a kept scene object, or when no fact ties it to any scene object.
+    a fact ties it to a kept scene object, or (if ``untied``) when no fact ties it to any
+    scene object.
     """
     ties: dict[str, set[str]] = {o.name: set() for o in problem.objects
                                  if o.name not in in_scene}
@@ -259,7 +261,7 @@ def attribute_objects(keep: set[str], in_scene: set[str], problem: Problem) -> s
         for arg in atom.args:
             if arg in ties:
                 ties[arg].update(scene_args)
-    return {name for name, tied in ties.items() if not tied or tied & keep}
+    return {name for name, tied in ties.items() if (untied and not tied) or tied & keep}
 
 
 # --- rule 3: doors -----------------------------------------------------------------------------
