@@ -320,8 +320,12 @@ PLANNERS: dict[str, Planner] = {p.name: p for p in (
     Sgkit("regression", "sgkit: regression (backward) search", "regression", "ff"),
     SgkitGuided("ploi", "sgkit: PLOI (thesis 2.4.2a) with the domain's shipped checkpoint, "
                 "incremental planning", "lazy-gbfs", "ff"),
+    # LAMA plans the agenda's steps: on a lifted goal ("a bottle in the microwave, a bottle
+    # in the fridge") lazy greedy h_FF moves the bottle already placed and stalls (2 of
+    # Lifted Rearrangement(5)'s 10 unseen problems out of 30 s); LAMA's landmarks do not.
     SgkitGuided("ploi-agenda", "sgkit: PLOI's scores with FF's goal agenda, one goal fact at "
-                "a time, each on its own kept objects", "lazy-gbfs", "ff", "agenda"),
+                "a time, each on its own kept objects, planned by LAMA", "lama", "ff",
+                "agenda"),
     SgkitGuided("ploi-hierarchical", "sgkit: PLOI scoring rooms first, then the objects in "
                 "the kept rooms (Taskography's hierarchical planner)", "lazy-gbfs", "ff",
                 "hierarchical"),
