@@ -91,25 +91,14 @@ def test_guided_planners_run_where_a_checkpoint_ships_for_the_domain():
     assert "--model MODEL --mode agenda" in planner_line("ploi-agenda")     # the report's line
 
 
-# The lifted domains: their models learnt from 24 of 30 problems, and PLOI plans problem30
-# in 35 s (Rearrangement(5)) or not within the limit (Courier(5, 5)): benchmarks/taskography.md
-# has 1 of 2 unseen problems solved for each. Issue 14 is open on them.
-LIFTED_GAP = pytest.mark.xfail(reason="PLOI on the lifted domains' problem30 is slow or "
-                               "runs out of time", strict=False)
-LIFTED = ("taskographyv4medium5", "taskographyv5medium5bagslots5")
-
-
-@pytest.mark.parametrize("name", [pytest.param(d, marks=LIFTED_GAP) if d in LIFTED else d
-                                  for d in taskography.DOMAINS])
+@pytest.mark.parametrize("name", taskography.DOMAINS)
 def test_each_domain_checkpoint_plans_an_unseen_problem_with_a_valid_plan(name, tmp_path):
-    """The shipped model of each domain, through the command line, on problem 30, with the
-    goal agenda (the configuration benchmarks/taskography.py measures)."""
-    model = Path(domain_model(planning_domain(taskography.domain_path(name))))
+    """The shipped model of each domain, through the command line, on problem 30, as the
+    benchmark's ploi-agenda runs it (the goal agenda, its steps planned by LAMA: on the
+    lifted domains lazy greedy h_FF ran out of the limit)."""
+    domain = taskography.domain_path(name)
     problem = taskography.problem_paths(name)[TASKOGRAPHY_TRAIN]
-    done = subprocess.run([sys.executable, "-m", "sgkit.cli", "plan",
-                           str(taskography.domain_path(name)), str(problem), "--guidance",
-                           "gnn", "--model", str(model), "--mode", "agenda", "--json",
-                           "--timeout", "60"],
+    done = subprocess.run(PLANNERS["ploi-agenda"].command(domain, problem) + ["--timeout", "60"],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     answer = json.loads(done.stdout)
@@ -117,7 +106,7 @@ def test_each_domain_checkpoint_plans_an_unseen_problem_with_a_valid_plan(name, 
     plan = tmp_path / "plan.txt"
     plan.write_text("\n".join(answer["plan"]) + "\n")
     validated = subprocess.run([sys.executable, "-m", "sgkit.cli", "validate",
-                                str(taskography.domain_path(name)), str(problem), str(plan)],
+                                str(domain), str(problem), str(plan)],
                                capture_output=True, text=True)
     assert validated.returncode == 0, validated.stdout + validated.stderr
 
