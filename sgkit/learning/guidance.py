@@ -25,14 +25,16 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable, Iterable
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from ..pddl import Domain, Problem
 from ..pddl.walk import goal_objects, quantified_types
 from ..scenegraph.prune import relevant_objects
 from .inference import load_scorer
 from .names import GUIDANCE
+
+if TYPE_CHECKING:     # imported where used: a PLOI plan with a trained model needs none
+    import networkx as nx
 
 Scorer = Callable[[Domain, Problem], dict[str, float]]
 
@@ -61,6 +63,8 @@ def init_graph(problem: Problem) -> nx.Graph:
     Domain constants named by facts (SGPlan's ``appletype``) are nodes too, so that the
     objects of one class are two hops apart.
     """
+    import networkx as nx
+
     graph = nx.Graph()
     graph.add_nodes_from(o.name for o in problem.objects)
     graph.add_edges_from(atom.args for atom in problem.init if len(atom.args) == 2)
@@ -70,6 +74,8 @@ def init_graph(problem: Problem) -> nx.Graph:
 def knn_scorer() -> Scorer:
     """Scores ``1 / (1 + hops to the nearest goal anchor)``; 0 for objects no path reaches."""
     def scores(domain: Domain, problem: Problem) -> dict[str, float]:
+        import networkx as nx
+
         graph = init_graph(problem)
         anchors = [a for a in goal_anchors(domain, problem) if a in graph]
         layers = nx.bfs_layers(graph, anchors) if anchors else ()

@@ -49,18 +49,21 @@ import math
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from ..errors import PDDLError
 from ..grounding.task import Operator
 from ..pddl import Domain, Problem
 from ..pddl.model import And, Atom, Formula, Not, goal_objects, is_variable
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve
-from ..scenegraph import SceneGraph, prune
+from ..scenegraph import prune
 from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
 from .names import DEFAULT_GAMMA, DEFAULT_K, DEFAULT_MODE, MODES
+
+if TYPE_CHECKING:     # a scene graph needs networkx, which a plan from PDDL never imports
+    from ..scenegraph import SceneGraph
 
 Closure = Callable[[set[str]], set[str]]
 COUNTERS = ("expanded", "generated", "evaluated", "search_time", "ground_time")

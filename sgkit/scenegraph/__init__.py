@@ -11,15 +11,38 @@ for Taskography's Gibson buildings. ``prune``: SCRUB-style pruning.
 'apple_1'
 >>> g.ancestors("apple_1")
 ['fridge_1', 'place_fridge_1', 'floorplan1', 'building']
+
+``import sgkit.scenegraph`` stays light: the scene-graph class and the rooms, which need
+networkx, are imported the first time one of them is asked for, so that a guided plan, which
+reads a problem's scene graph out of its facts (``prune``), does not pay networkx's import
+(0.16 s, a sixth of a whole ``sgkit plan`` process on a Taskography problem).
 """
+
+from __future__ import annotations
+
+import importlib
 
 from .catalog import (AFFORDANCES, affordances_of, floor_plans, is_receptacle_class, objects_for,
                       receptacles_for, room_type_of, room_types, split_of, support_relation,
                       task_room_types)
-from .model import ADJACENT, LAYERS, SceneGraph
-from .rooms import load_room, room_data, scene_statistics
+
+_LAZY = {"ADJACENT": "model", "LAYERS": "model", "SceneGraph": "model",
+         "load_room": "rooms", "room_data": "rooms", "scene_statistics": "rooms"}
 
 __all__ = ["ADJACENT", "AFFORDANCES", "LAYERS", "SceneGraph", "affordances_of", "floor_plans",
            "is_receptacle_class", "load_room", "objects_for", "receptacles_for", "room_data",
            "room_type_of", "room_types", "scene_statistics", "split_of", "support_relation",
            "task_room_types"]
+
+
+def __getattr__(name: str):
+    """Import the scene-graph class's or the rooms' module the first time it is asked for."""
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
