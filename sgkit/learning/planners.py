@@ -222,13 +222,14 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     (rules 2 and 3 of :mod:`sgkit.scenegraph.prune`): their ancestors, the doors on the way
     to their rooms, their class objects. For any other problem the set is returned as it is.
 
-    Unlike SCRUB (:func:`sgkit.scenegraph.prune.prune`), it does not add the resources tied
-    to no scene object, the slots of a Taskography courier's bag: those are scored like any
-    other object, so they join when the threshold reaches their score. Each slot multiplies
-    the ground stow actions (a three-slot stow has slots cubed ground operators per item:
-    1,440 of the 1,507 ground operators of a Courier(10, 10) problem's first agenda step,
-    ``taskographyv3tiny10bagslots10`` problem 35), and a plan needs none of them when the
-    robot carries the item in its hand, as it can for one goal fact at a time.
+    Unlike SCRUB (:func:`sgkit.scenegraph.prune.prune`), it keeps only one of the resources
+    of a kind tied to no scene object (the slots of a robot's bag), the first listed; the
+    others are scored like any other object, so they join when the threshold reaches their
+    score. Each slot multiplies the ground stow actions (a three-slot stow has slots cubed
+    ground operators per item: 1,440 of the 1,507 ground operators of a Courier(10, 10)
+    problem's first agenda step, ``taskographyv3tiny10bagslots10`` problem 35), while one
+    slot (or, in Taskography, the robot's hand) carries one item at a time, which is all a
+    plan needs.
     """
     try:
         hierarchy = prune.hierarchy_of(domain)
@@ -241,7 +242,12 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     supertypes = domain.supertypes()
     agents = {o.name for o in problem.objects
               if any(hierarchy.agent_type in supertypes.get(t, (t,)) for t in o.types)}
-    always = agents | goal_objects(problem.goal)
+    resources = prune.attribute_objects(set(), in_scene, problem)      # tied to nothing
+    first_of_kind: dict[tuple[str, ...], str] = {}
+    for o in problem.objects:
+        if o.name in resources:
+            first_of_kind.setdefault(o.types, o.name)
+    always = agents | goal_objects(problem.goal) | set(first_of_kind.values())
 
     def closure(keep: set[str]) -> set[str]:
         kept = prune.reachable(set(keep) | always, needs)
