@@ -22,6 +22,7 @@ from sgkit.bench import (PLANNERS, BenchTask, Run, Store, load_tasks, local_resu
                          stratified_sample)
 from sgkit.bench.cli import bench_report_command, bench_run_command
 from sgkit.bench.harm import lit_by_goal, sgplan_constraints
+from sgkit.bench.page import session_lines
 from sgkit.bench.planners import Command
 from sgkit.bench.store import StoreError
 from sgkit.bench.tasks import shares
@@ -326,3 +327,13 @@ def test_a_second_run_on_a_store_in_use_is_refused(tmp_path, folder, capsys):
     assert "another sgkit bench run is writing this store" in capsys.readouterr().err
     with store.locked():                      # released when the holder is done
         pass
+
+
+def test_a_session_on_a_busy_machine_is_reported_as_loaded():
+    start = {"kind": "session", "started": "t", "command": "c", "todo": 1, "runs": 1,
+             "machine": "2 CPUs (x), Python 3", "load_average": [0.5, 0.4, 0.3]}
+    quiet = {"kind": "session-end", "elapsed": 1.0, "ran": 1, "load_average": [1.5, 1, 1]}
+    busy = dict(quiet, load_average=[6.0, 5.0, 4.0])
+    assert "loaded" not in session_lines([start, quiet])[0]
+    assert session_lines([start, busy])[0].endswith("; loaded: other work shared the CPUs")
+    assert session_lines([start])[0].endswith(", interrupted")

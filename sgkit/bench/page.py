@@ -9,6 +9,7 @@ numbers beneath ours, labelled as such.
 
 from __future__ import annotations
 
+import re
 import shlex
 import sys
 from collections.abc import Sequence
@@ -48,19 +49,30 @@ def absent_lines(present: list[str]) -> list[str]:
                                           for p in absent)]
 
 
+def is_loaded(start: Record, end: Record) -> bool:
+    """Whether a ``bench run`` shared its machine: a one-minute load average, at its start
+    or its end, above the machine's CPU count (read from ``N CPUs`` in its ``machine``)."""
+    cpus = re.match(r"(\d+) CPUs", start.get("machine", ""))
+    loads = [r["load_average"][0] for r in (start, end) if r.get("load_average")]
+    return cpus is not None and max(loads, default=0.0) > int(cpus.group(1))
+
+
 def session_lines(sessions: list[Record]) -> list[str]:
-    """One line per ``bench run``, with its duration if it ended normally."""
+    """One line per ``bench run``, with its duration if it ended normally, and "loaded"
+    when other work ran beside it (:func:`is_loaded`: its times are then upper bounds)."""
     lines = []
     for start, end in zip(sessions, sessions[1:] + [{}]):
         if start.get("kind") != "session":
             continue
+        if end.get("kind") != "session-end":
+            end = {}
         ended = (f", finished in {end['elapsed']:.0f} s ({end['ran']} runs; load average "
-                 f"at the end {end['load_average']})" if end.get("kind") == "session-end"
-                 else ", interrupted")
+                 f"at the end {end['load_average']})" if end else ", interrupted")
+        loaded = "; loaded: other work shared the CPUs" if is_loaded(start, end) else ""
         lines.append(f"- {start['started']}: `{start['command']}`: {start['todo']} of "
                      f"{start['runs']} runs to do, jobs {start.get('jobs', 1)}, dispatch "
                      f"{start.get('dispatch', 'local')}; {start['machine']}; load average "
-                     f"at the start {start['load_average']}{ended}")
+                     f"at the start {start['load_average']}{ended}{loaded}")
     return lines
 
 
