@@ -12,7 +12,8 @@ train splits of eight of its domains (``scripts/import_taskography.py``). This s
 * runs, on the other 10 problems of each domain (which no model has seen), sgkit's default
   planner, Fast Downward lama-first, PLOI with a goal agenda (one goal fact at a time, each
   on the objects PLOI keeps for it: on Rearrangement(10) a plan names about half of the
-  building, so PLOI's incremental planner keeps too much to plan the whole goal at once) and
+  building, so PLOI's incremental planner keeps too much to plan the whole goal at once;
+  LAMA plans the steps, since lazy greedy h_FF stalls on the lifted goals) and
   hierarchical PLOI (rooms first), each
   as a whole process under one wall-clock limit (default 30 s), through the benchmark
   harness (:mod:`sgkit.bench`: every plan validated on the full problem, a resumable store);
