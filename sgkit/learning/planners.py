@@ -230,6 +230,12 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     problem's first agenda step, ``taskographyv3tiny10bagslots10`` problem 35), while one
     slot (or, in Taskography, the robot's hand) carries one item at a time, which is all a
     plan needs.
+
+    Of a goal of ground facts, only the facts not yet true bring what their objects need:
+    the objects of a fact already true stay in the reduced problem (:meth:`Problem.restrict`
+    keeps every goal object) but bare, so that a plan cannot undo the fact, and a later step
+    of the goal agenda does not keep, for each fact the steps before it reached, every item
+    and receptacle of a lifted goal's classes.
     """
     try:
         hierarchy = prune.hierarchy_of(domain)
@@ -247,7 +253,9 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     for o in problem.objects:
         if o.name in resources:
             first_of_kind.setdefault(o.types, o.name)
-    always = agents | goal_objects(problem.goal) | set(first_of_kind.values())
+    facts, state = agenda(problem.goal), set(problem.init)
+    open_goal = And(tuple(f for f in facts if not _holds(f, state))) if facts else problem.goal
+    always = agents | goal_objects(open_goal) | set(first_of_kind.values())
 
     def closure(keep: set[str]) -> set[str]:
         kept = prune.reachable(set(keep) | always, needs)
@@ -255,6 +263,11 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
         kept = prune.reachable(kept | doors, needs)
         return kept | prune.attribute_objects(kept, in_scene, problem, untied=False)
     return closure
+
+
+def _holds(literal: Formula, state: set[Atom]) -> bool:
+    """Whether a ground literal (an atom or a negated atom) is true in ``state``."""
+    return literal.formula not in state if isinstance(literal, Not) else literal in state
 
 
 # --- one planning attempt --------------------------------------------------------------------
