@@ -207,3 +207,19 @@ def test_prune_command_on_a_taskography_problem(tmp_path, capsys):
     assert code == 0 and "kept" in capsys.readouterr().out
     domain, problem = _load(name, number)
     _assert_sound(domain, problem, load_problem(out, domain))
+
+
+def test_a_goal_fact_already_true_brings_its_objects_bare(building):
+    """The objects of a reached goal fact stay (restrict keeps goal objects) without their
+    ancestors, so that an agenda step does not keep what the steps before it reached."""
+    domain, problem, scene = building
+    here = scene.graph.graph["agent_at"]
+    item = next(i for i in scene.nodes("object") if scene.layer_of(scene.parent(i)) == "receptacle"
+                and scene.parent(scene.parent(i)) != here)
+    receptacle = scene.parent(item)
+    reached = Atom("inreceptacle", (item, receptacle))
+    assert reached in problem.init
+    other = next(r for r in scene.nodes("receptacle") if r != receptacle)
+    for goal, brought in ((reached, False), (Atom("inreceptacle", (item, other)), True)):
+        kept = support_closure(domain, replace(problem, goal=goal))(set())
+        assert (scene.parent(receptacle) in kept) == brought
