@@ -49,18 +49,21 @@ import math
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
-from typing import Protocol, TypeVar
+from typing import TYPE_CHECKING, Protocol, TypeVar
 
 from ..errors import PDDLError
 from ..grounding.task import Operator
 from ..pddl import Domain, Problem
 from ..pddl.model import And, Atom, Formula, Not, goal_objects, is_variable
 from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve
-from ..scenegraph import SceneGraph, prune
+from ..scenegraph import prune
 from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
 from .guidance import Scorer, make_scorer
 from .names import DEFAULT_GAMMA, DEFAULT_K, DEFAULT_MODE, MODES
+
+if TYPE_CHECKING:     # a scene graph needs networkx, which a plan from PDDL never imports
+    from ..scenegraph import SceneGraph
 
 Closure = Callable[[set[str]], set[str]]
 COUNTERS = ("expanded", "generated", "evaluated", "search_time", "ground_time")
@@ -218,6 +221,21 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     problem keeps), and everything the scene graph says these and the given objects need
     (rules 2 and 3 of :mod:`sgkit.scenegraph.prune`): their ancestors, the doors on the way
     to their rooms, their class objects. For any other problem the set is returned as it is.
+
+    Unlike SCRUB (:func:`sgkit.scenegraph.prune.prune`), it keeps only one of the resources
+    of a kind tied to no scene object (the slots of a robot's bag), the first listed; the
+    others are scored like any other object, so they join when the threshold reaches their
+    score. Each slot multiplies the ground stow actions (a three-slot stow has slots cubed
+    ground operators per item: 1,440 of the 1,507 ground operators of a Courier(10, 10)
+    problem's first agenda step, ``taskographyv3tiny10bagslots10`` problem 35), while one
+    slot (or, in Taskography, the robot's hand) carries one item at a time, which is all a
+    plan needs.
+
+    Of a goal of ground facts, only the facts not yet true bring what their objects need:
+    the objects of a fact already true stay in the reduced problem (:meth:`Problem.restrict`
+    keeps every goal object) but bare, so that a plan cannot undo the fact, and a later step
+    of the goal agenda does not keep, for each fact the steps before it reached, every item
+    and receptacle of a lifted goal's classes.
     """
     try:
         hierarchy = prune.hierarchy_of(domain)
@@ -230,14 +248,26 @@ def support_closure(domain: Domain, problem: Problem) -> Closure:
     supertypes = domain.supertypes()
     agents = {o.name for o in problem.objects
               if any(hierarchy.agent_type in supertypes.get(t, (t,)) for t in o.types)}
-    always = agents | goal_objects(problem.goal)
+    resources = prune.attribute_objects(set(), in_scene, problem)      # tied to nothing
+    first_of_kind: dict[tuple[str, ...], str] = {}
+    for o in problem.objects:
+        if o.name in resources:
+            first_of_kind.setdefault(o.types, o.name)
+    facts, state = agenda(problem.goal), set(problem.init)
+    open_goal = And(tuple(f for f in facts if not _holds(f, state))) if facts else problem.goal
+    always = agents | goal_objects(open_goal) | set(first_of_kind.values())
 
     def closure(keep: set[str]) -> set[str]:
         kept = prune.reachable(set(keep) | always, needs)
         doors = prune.door_paths(kept, agents, parents, problem, hierarchy)
         kept = prune.reachable(kept | doors, needs)
-        return kept | prune.attribute_objects(kept, in_scene, problem)
+        return kept | prune.attribute_objects(kept, in_scene, problem, untied=False)
     return closure
+
+
+def _holds(literal: Formula, state: set[Atom]) -> bool:
+    """Whether a ground literal (an atom or a negated atom) is true in ``state``."""
+    return literal.formula not in state if isinstance(literal, Not) else literal in state
 
 
 # --- one planning attempt --------------------------------------------------------------------
