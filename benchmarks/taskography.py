@@ -10,7 +10,7 @@ train splits of eight of its domains (``scripts/import_taskography.py``). This s
   SCRUB-pruned problem, one goal fact at a time, and checked on the full one
   (``pruned-plan`` labels with ``agenda=True``);
 * runs, on the other 10 problems of each domain (which no model has seen), sgkit's default
-  planner, Fast Downward lama-first, PLOI with a goal agenda (one goal fact at a time, each
+  planner (``lama``), lazy greedy h_FF (``classic``), Fast Downward lama-first, PLOI with a goal agenda (one goal fact at a time, each
   on the objects PLOI keeps for it: on Rearrangement(10) a plan names about half of the
   building, so PLOI's incremental planner keeps too much to plan the whole goal at once;
   LAMA plans the steps, since lazy greedy h_FF stalls on the lifted goals) and
@@ -44,7 +44,7 @@ from sgkit.learning.training import TrainConfig, train
 from sgkit.paths import models_dir
 
 ROOT = Path(__file__).resolve().parent.parent
-PLANNERS = ("classic", "fd-lama-first", "ploi-agenda", "ploi-hierarchical")
+PLANNERS = ("lama", "classic", "fd-lama-first", "ploi-agenda", "ploi-hierarchical")
 CONFIG = TrainConfig(model="gnn", hidden=32, steps=3, epochs=200, patience=20, seed=0)
 
 

@@ -39,7 +39,7 @@ from .learning.names import (ACTION_GUIDANCE, DEFAULT_GAMMA, DEFAULT_K, DEFAULT_
 from .limits import LimitReached, bounded, process_age
 from .options import (EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_NO, EXIT_OK, Parser,
                       add_limits, os_error_line, output_file, output_folder, positive_int)
-from .planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_files
+from .planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, GUIDED_SEARCH, solve_files
 from .search import SEARCHES, PlanResult
 
 EXIT_BROKEN_PIPE = 128 + 13          # what a Unix tool killed by SIGPIPE reports
@@ -69,6 +69,7 @@ def plan_command(args: argparse.Namespace) -> int:
         args, PlanResult(False, reason=reason), {}, time.perf_counter() - start)
     extra: dict = {}
     _guided_options(args)
+    args.search = args.search or (DEFAULT_SEARCH if args.guidance is None else GUIDED_SEARCH)
     if args.guidance is None:
         result = solve_files(args.domain, args.problem, strategy=args.search,
                              heuristic=args.heuristic, timeout=args.time_limit,
@@ -399,8 +400,9 @@ def build_parser() -> argparse.ArgumentParser:
     plan = commands.add_parser("plan", help="find a plan for a PDDL problem")
     plan.add_argument("domain")
     plan.add_argument("problem")
-    plan.add_argument("--search", default=DEFAULT_SEARCH, choices=SEARCHES,
-                      help=f"search strategy (default {DEFAULT_SEARCH})")
+    plan.add_argument("--search", default=None, choices=SEARCHES,
+                      help=f"search strategy (default {DEFAULT_SEARCH}; with --guidance, "
+                           f"{GUIDED_SEARCH} on each reduced problem)")
     plan.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=HEURISTICS,
                       help=f"heuristic (default {DEFAULT_HEURISTIC}; lama uses its own pair)")
     add_limits(plan, PLAN_TIMEOUT)

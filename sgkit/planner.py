@@ -16,7 +16,16 @@ from .pddl import Domain, Problem, load
 from .search import TAKES_HEURISTIC, search
 from .search.result import Budget, PlanResult
 
-DEFAULT_SEARCH = "lazy-gbfs"
+#: The default search: LAMA's first iteration (:mod:`sgkit.search.lama`), as Fast Downward's
+#: ``lama-first``. Measured against lazy greedy best-first search with h_FF, the default
+#: before it (``benchmarks/lama_fidelity.md``, loaded, 60 s each): 16 of 16 Taskography
+#: problems solved against 8, all 8 problems of ``tests/data/ipc`` against 6 (lazy GBFS
+#: times out on barman and visitall), and as few or fewer expansions on Blocks of 20-100.
+DEFAULT_SEARCH = "lama"
+#: The search of each reduced problem in guided planning (PLOI, thesis 4.2): lazy greedy
+#: best-first search with h_FF, what the committed PLOI and GAT tables were measured with
+#: (a guided run may ask for any other, as ``ploi-agenda`` asks for lama).
+GUIDED_SEARCH = "lazy-gbfs"
 DEFAULT_HEURISTIC = "ff"
 
 

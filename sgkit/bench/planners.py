@@ -9,6 +9,7 @@ and pyperplan, which reads STRIPS only and so runs on Blocks, not on SGPlan:
 name               what runs                                           thesis row it mirrors
 =================  ==================================================  ======================
 classic            sgkit, lazy greedy best-first, h_FF, helpful ops    FD-Classic
+lama               sgkit's default, LAMA-first's search                FD lama-first
 cea                sgkit, eager greedy best-first, h_CEA, preferred    FD-CEA
 dijkstra           sgkit, uniform-cost search                          FD-Dijkstra
 ehc                sgkit, enforced hill-climbing, h_FF                 FF-X (FF's strategy)
@@ -362,6 +363,8 @@ def _distribution_version(name: str) -> str:
 
 PLANNERS: dict[str, Planner] = {p.name: p for p in (
     Sgkit("classic", "sgkit: lazy greedy best-first, h_FF, helpful actions", "lazy-gbfs", "ff"),
+    Sgkit("lama", "sgkit's default: LAMA-first's search, lazy greedy best-first alternating "
+          "h_FF and the landmark count", "lama", "ff"),
     Sgkit("cea", "sgkit: eager greedy best-first, h_CEA, preferred operators", "gbfs", "cea"),
     Sgkit("dijkstra", "sgkit: uniform-cost search", "ucs", "blind"),
     Sgkit("ehc", "sgkit: enforced hill-climbing, h_FF, helpful actions (FF)", "ehc", "ff"),

@@ -52,7 +52,7 @@ from ..grounding import Task, ground
 from ..grounding.task import Operator, State
 from ..pddl import Domain, Problem
 from ..pddl.model import Atom
-from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve_task
+from ..planner import DEFAULT_HEURISTIC, GUIDED_SEARCH, solve_task
 from ..search.result import Budget
 from ..validate import validate_plan
 from .graphs import ObjectGraph, Vocabulary, object_graph
@@ -350,7 +350,7 @@ OperatorScorer = Callable[[Domain, Problem, Sequence[Operator]], list[float]]
 
 def action_grounding(domain: Domain, problem: Problem, scorer: OperatorScorer,
                      gamma: float = 0.9, timeout: float | None = None,
-                     strategy: str = DEFAULT_SEARCH,
+                     strategy: str = GUIDED_SEARCH,
                      heuristic: str = DEFAULT_HEURISTIC) -> ActionResult:
     """GNN AG's planner: search the ground task with the operators scoring at least
     ``gamma ** k``, k = 1, 2, ..., until a plan is found or ``timeout`` seconds (grounding,
@@ -459,7 +459,7 @@ def _best(model: ActionModel, domain: Domain, problem: Problem, task: Task, stat
 
 def action_plan(domain: Domain, problem: Problem, guidance: str, model_path: str | None,
                 gamma: float = 0.9, timeout: float | None = None,
-                strategy: str = DEFAULT_SEARCH,
+                strategy: str = GUIDED_SEARCH,
                 heuristic: str = DEFAULT_HEURISTIC) -> ActionResult:
     """``sgkit plan --guidance ag|policy --model CKPT``: the checkpoint's baseline on a problem.
 

@@ -55,7 +55,7 @@ from ..errors import PDDLError
 from ..grounding.task import Operator
 from ..pddl import Domain, Problem
 from ..pddl.model import And, Atom, Formula, Not, goal_objects, is_variable
-from ..planner import DEFAULT_HEURISTIC, DEFAULT_SEARCH, solve
+from ..planner import DEFAULT_HEURISTIC, GUIDED_SEARCH, solve
 from ..scenegraph import prune
 from ..search.result import Budget, PlanResult
 from ..validate import validate_plan
@@ -110,7 +110,7 @@ class GuideOptions:
     threshold: float = 0.5
     k: int = DEFAULT_K
     timeout: float | None = None
-    strategy: str = DEFAULT_SEARCH
+    strategy: str = GUIDED_SEARCH
     heuristic: str = DEFAULT_HEURISTIC
     node_limit: int | None = None
     solver: Solver | None = None
