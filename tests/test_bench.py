@@ -26,6 +26,7 @@ from sgkit.bench.planners import Command, planners
 from sgkit.bench.store import StoreError
 from sgkit.bench.tasks import shares
 from sgkit.cli import main
+from sgkit.planner import DEFAULT_SEARCH
 from sgkit.domains import blocks
 from sgkit.domains.sgplan import SPLITS, TASK_COUNTS, TASK_TYPES, write_tasks
 from sgkit.pddl import load_domain, load_problem, write_domain, write_problem
@@ -71,8 +72,9 @@ def reference(tasks, tmp_path_factory) -> Store:
 # --- registry and tasks --------------------------------------------------------------------
 
 def test_registry_has_one_name_per_configuration():
-    assert list(PLANNERS) == ["classic", "cea", "dijkstra", "ehc", "astar-max", "regression",
-                              "ploi", "ploi-agenda", "ploi-hierarchical", "fd-lama-first", "fd-classic", "fd-cea", "fd-dijkstra",
+    assert list(PLANNERS) == ["classic", "lama", "cea", "dijkstra", "ehc", "astar-max",
+                              "regression", "ploi", "ploi-agenda", "ploi-hierarchical",
+                              "fd-lama-first", "fd-classic", "fd-cea", "fd-dijkstra",
                               "pyperplan-gbf-hff"]
     assert all(name == planner.name for name, planner in PLANNERS.items())
     with pytest.raises(ValueError, match="unknown planner.*nope"):
@@ -81,6 +83,7 @@ def test_registry_has_one_name_per_configuration():
 
 def test_sgkit_configurations_mirror_the_thesis_rows():
     assert (PLANNERS["classic"].search, PLANNERS["classic"].heuristic) == ("lazy-gbfs", "ff")
+    assert PLANNERS["lama"].search == DEFAULT_SEARCH == "lama"
     assert PLANNERS["dijkstra"].search == "ucs"
     assert (PLANNERS["ehc"].search, PLANNERS["ehc"].heuristic) == ("ehc", "ff")
     assert PLANNERS["fd-dijkstra"].after == ("--search", "astar(blind())")
