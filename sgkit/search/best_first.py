@@ -61,6 +61,13 @@ def weighted_astar(task: Task, heuristic: Heuristic | None = None,
     return astar(task, heuristic, budget, weight)
 
 
+def greedy_start(task: Task, heuristic: Heuristic | None, budget: Budget | None
+                 ) -> tuple[Heuristic, Budget, SearchStats, dict]:
+    """What every greedy search starts from: its heuristic (the goal count if none is
+    given), its budget, fresh counters, and the initial state as the only one reached."""
+    return heuristic or GoalCount(task), budget or Budget(), SearchStats(), {task.init: None}
+
+
 def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
                       budget: Budget | None = None, preferred: bool = False,
                       boost: int = 1000) -> PlanResult:
@@ -72,10 +79,7 @@ def greedy_best_first(task: Task, heuristic: Heuristic | None = None,
     through them, boosted on progress (:class:`~sgkit.search.open_list.AlternatingOpenList`).
     A state's preferred operators are kept in its queue entry until it is expanded.
     """
-    h = heuristic or GoalCount(task)
-    budget = budget or Budget()
-    stats = SearchStats()
-    parents = {task.init: None}
+    h, budget, stats, parents = greedy_start(task, heuristic, budget)
     if task.is_goal(task.init):
         return stats.result("solved", [])
     h_init, preferred_init = h.evaluate(task.init) if preferred else (h(task.init), [])
@@ -142,10 +146,7 @@ def lazy_greedy_best_first(task: Task, heuristic: Heuristic | None = None,
     states. Without a heuristic, :class:`~sgkit.heuristics.base.GoalCount` is used.
     Complete on finite state spaces: ``"unsolvable"`` when the queue runs dry.
     """
-    h = heuristic or GoalCount(task)
-    budget = budget or Budget()
-    stats = SearchStats()
-    parents = {task.init: None}
+    h, budget, stats, parents = greedy_start(task, heuristic, budget)
     if task.is_goal(task.init):
         return stats.result("solved", [])
     frontier = AlternatingOpenList(boost)
