@@ -2,12 +2,12 @@
 
 For each problem, as whole processes: ``sgkit check`` (parse and ground; its grounding time)
 and ``sgkit plan --timeout 60 --json --search S`` for each search S asked for (by default
-``lazy-gbfs``, the default planner: lazy greedy search with h_FF and preferred operators,
-and ``lama``, LAMA-first's search). Every plan is replayed by :mod:`sgkit.validate` and, when its
+``lama``, LAMA-first's search and the default planner, and ``lazy-gbfs``, lazy greedy search
+with h_FF and preferred operators, the default before it). Every plan is replayed by :mod:`sgkit.validate` and, when its
 reader can read the domain (it has no ``:derived``), by unified-planning's validator.
 Writes ``benchmarks/ipc_shared.md``:
 
-    .venv/bin/python benchmarks/ipc_shared.py [--timeout 60] [--searches lazy-gbfs,lama]
+    .venv/bin/python benchmarks/ipc_shared.py [--timeout 60] [--searches lama,lazy-gbfs]
         [--out benchmarks/ipc_shared.md]
 """
 
@@ -111,9 +111,9 @@ def measure(name: str, domain: Path, problem: Path, timeout: float,
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0)
-    parser.add_argument("--searches", default="lazy-gbfs,lama",
-                        help="comma-separated sgkit searches to plan with (default: the "
-                             "default search, lazy-gbfs, and lama)")
+    parser.add_argument("--searches", default="lama,lazy-gbfs",
+                        help="comma-separated sgkit searches to plan with (default: lama, "
+                             "the default search, and lazy-gbfs)")
     parser.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "ipc_shared.md")
     args = parser.parse_args()
     searches = args.searches.split(",")
