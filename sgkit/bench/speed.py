@@ -81,7 +81,7 @@ FAMILIES = {"blocks": BLOCKS_GROUPS, "taskography": TASKOGRAPHY}   # shorthands 
 
 # The report's planner names, and the registry's planners they are.
 SPEED_PLANNERS: dict[str, Planner] = {
-    "sgkit": Sgkit("sgkit", "sgkit plan (default search)"),
+    "sgkit": Sgkit("sgkit", "sgkit: lazy greedy best-first, h_FF (--search lazy-gbfs)"),
     "sgkit-gbfs": Sgkit("sgkit-gbfs", "sgkit: eager greedy best-first, h_FF", search="gbfs"),
     "sgkit-lama": Sgkit("sgkit-lama", "sgkit: LAMA-first's search", search="lama"),
     "pyperplan": PLANNERS["pyperplan-gbf-hff"],
