@@ -44,7 +44,8 @@ IPC = ROOT / "tests" / "data" / "ipc"
 PDDLGYM_DOMAINS = ("depot", "elevator", "hanoi", "hiking", "manyblockssmallpiles", "manyferry",
                    "manygrid", "manygripper", "manylogistics", "manymiconic", "sokoban",
                    "spannerlearning", "tsp", "visit_all")
-SGKIT_PLANNERS = {"sgkit": Sgkit("sgkit", "sgkit: lazy greedy best-first, h_FF (--search lazy-gbfs)"),
+SGKIT_PLANNERS = {"sgkit": Sgkit("sgkit",
+                                "sgkit: lazy greedy best-first, h_FF (--search lazy-gbfs)"),
                   "sgkit-lama": Sgkit("sgkit-lama", "sgkit: LAMA-first's search", search="lama")}
 MEMORY_MB = 4096
 FIELDS = ["domain", "problem", "planner", "reason", "valid", "solved", "wall", "length"]
