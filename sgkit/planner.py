@@ -20,7 +20,8 @@ from .search.result import Budget, PlanResult
 #: ``lama-first``. Measured against lazy greedy best-first search with h_FF, the default
 #: before it (``benchmarks/lama_fidelity.md``, loaded, 60 s each): 16 of 16 Taskography
 #: problems solved against 8, all 8 problems of ``tests/data/ipc`` against 6 (lazy GBFS
-#: times out on barman and visitall), and as few or fewer expansions on Blocks of 20-100.
+#: times out on barman and visitall), and fewer expansions on Blocks of 50 and 100 (117
+#: against 114 on 20 blocks).
 DEFAULT_SEARCH = "lama"
 #: The search of each reduced problem in guided planning (PLOI, thesis 4.2): lazy greedy
 #: best-first search with h_FF, what the committed PLOI and GAT tables were measured with
