@@ -190,3 +190,27 @@ def test_negation_twins_are_true_exactly_when_their_fact_is_false(pddlgym_dir):
             state, mirror = task.apply(original[id(op)], state), compiled.apply(op, mirror)
     assert twinned > 10
 
+
+
+def test_negative_conditions_of_axioms_get_twins_and_landmarks(pddlgym_dir):
+    """PDDLGym fridge: "every screw of the compressor is unscrewed" becomes the twin of a
+    derived fact, whose axioms ask for unscrewed screws. Their twins must be in those
+    axioms' conditions, so that the landmarks name the screws and LAMA finds the plan in
+    about as many expansions as Fast Downward's lama-first (113, measured)."""
+    from sgkit.heuristics.landmarks import find_landmarks
+    from sgkit.pddl import load
+
+    domain, problem = load(pddlgym_dir / "fridge.pddl", pddlgym_dir / "fridge" / "problem1.pddl")
+    task = ground(domain, problem)
+    compiled, _ = with_negation_twins(task)
+    twin = {f"(not {task.facts[f]})": f for f in range(len(task.facts))}
+    twin_of = {fact: compiled.facts.index(name) for name, fact in twin.items()
+               if name in compiled.facts[len(task.facts):]}
+    screws = [a for a in compiled.axioms if a.neg_pre - task.derived]
+    assert screws and all({twin_of[f] for f in a.neg_pre - task.derived} <= a.pre
+                          for a in screws)
+    landmarks = find_landmarks(compiled).landmarks
+    assert any(compiled.facts[f].startswith("(not (screwed ") for f in landmarks)
+    result = lama(task)
+    assert result.solved and validate_plan(domain, problem, result.actions).valid
+    assert result.expanded <= 2 * 113

@@ -13,9 +13,16 @@ and landmarks can name (LAMA's ``NegatedAtom holdsany(robot)``).
 that some operator, effect or the goal needs false gets a twin ``(not f)``, true exactly
 when ``f`` is false. The twin is initially true iff ``f`` is not; an effect that adds ``f``
 deletes the twin, one that deletes ``f`` (and does not add it) adds the twin, and every
-condition "``f`` false" also asks for the twin. The negative conditions themselves are
-kept, so the compiled task has exactly the original's plans; only what the relaxation
-sees changes. (Derived facts already have twins, made by the grounder's axioms.)
+condition "``f`` false" also asks for the twin, in operators, effects, the goal and the
+axioms. The negative conditions themselves are kept, so the compiled task has exactly the
+original's plans; only what the relaxation sees changes. (Derived facts already have
+twins, made by the grounder's axioms.)
+
+The axioms matter: the grounder compiles PDDLGym fridge's "every screw of the compressor
+is unscrewed" into the twin of a derived fact whose axiom asks for ``(not (screwed s))``
+for each screw. Without twins there, that axiom is free in the relaxation, no landmark
+names a screw, and LAMA expanded 15,537 states on ``fridge/problem1`` (Fast Downward's
+lama-first: 113); with them, 127.
 """
 
 from __future__ import annotations
@@ -33,6 +40,8 @@ def with_negation_twins(task: Task) -> tuple[Task, dict[int, Operator]]:
         needed_false |= op.neg_pre
         for effect in op.conditional:
             needed_false |= effect.neg_pre
+    for axiom in task.axioms:
+        needed_false |= axiom.neg_pre
     needed_false -= task.derived
     if not needed_false:
         return task, {id(op): op for op in task.operators}
@@ -52,8 +61,9 @@ def with_negation_twins(task: Task) -> tuple[Task, dict[int, Operator]]:
                                   delete=op.delete | twins(op.add),
                                   conditional=tuple(map(effect, op.conditional)))
               for op in task.operators]
+    axioms = [dataclasses.replace(a, pre=a.pre | twins(a.neg_pre)) for a in task.axioms]
     init = task.init | {twin[f] for f in needed_false - task.init}
     compiled = dataclasses.replace(task, facts=facts, init=frozenset(init),
                                    goal=task.goal | twins(task.goal_neg), operators=copies,
-                                   statistics=dict(task.statistics))
+                                   axioms=axioms, statistics=dict(task.statistics))
     return compiled, {id(copy): op for copy, op in zip(copies, task.operators)}
