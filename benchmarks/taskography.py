@@ -4,11 +4,11 @@ The thesis ends (section 5) with its next step, a benchmark on Gibson's 3D scene
 Taskography (Agia et al., CoRL 2021) is that benchmark, and ``data/taskography/`` holds the
 train splits of eight of its domains (``scripts/import_taskography.py``). This script
 
-* with ``--train``, trains one PLOI checkpoint per domain, ``data/models/ploi-<domain>.pt``,
-  on the first 30 train problems (:data:`sgkit.learning.suites.TASKOGRAPHY_TRAIN`, a seeded
-  fifth of them held out for validation), labelled with the objects of a plan found on the
-  SCRUB-pruned problem, one goal fact at a time, and checked on the full one
-  (``pruned-plan`` labels with ``agenda=True``);
+* with ``--train``, trains one PLOI checkpoint per domain, ``data/models/ploi-<domain>.pt``
+  (:func:`sgkit.bench.taskography_models.train_domain`: the first 30 train problems, labelled
+  with the objects of a plan found on the SCRUB-pruned problem one goal fact at a time and
+  checked on the full one), and writes what each cost to
+  ``benchmarks/results/taskography_training.csv``;
 * runs, on the other 10 problems of each domain (which no model has seen), sgkit's default
   planner (``lama``), lazy greedy h_FF (``classic``), Fast Downward lama-first, PLOI with a goal agenda (one goal fact at a time, each
   on the objects PLOI keeps for it: on Rearrangement(10) a plan names about half of the
@@ -30,43 +30,17 @@ from __future__ import annotations
 
 import argparse
 import csv
-import os
 import shutil
 import sys
-import time
 from pathlib import Path
 
+from sgkit.bench.taskography_models import train_domain
 from sgkit.cli import main as sgkit
 from sgkit.domains.taskography import DOMAINS
-from sgkit.learning.labels import examples
-from sgkit.learning.suites import taskography_suite
-from sgkit.learning.training import TrainConfig, train
 from sgkit.paths import models_dir
 
 ROOT = Path(__file__).resolve().parent.parent
 PLANNERS = ("lama", "classic", "fd-lama-first", "ploi-agenda", "ploi-hierarchical")
-CONFIG = TrainConfig(model="gnn", hidden=32, steps=3, epochs=200, patience=20, seed=0)
-
-
-def train_domain(name: str) -> dict:
-    """Label, train and save the checkpoint of one domain; its figures."""
-    suite = taskography_suite(name)
-    start = time.perf_counter()
-    # A lifted goal ("some clock on some couch") makes SCRUB keep every item of its classes,
-    # and a few such problems are not labelled within the limit: they are left out (the
-    # "problems" column says how many were used).
-    labelled = examples(suite.domain, suite.train, "pruned-plan", skip_unlabelled=True,
-                        agenda=True, timeout=60)
-    labelled_at = time.perf_counter()
-    model = train(labelled, CONFIG)
-    path = models_dir() / f"ploi-{name}.pt"
-    model.save(path)
-    return {"domain": name, "checkpoint": path.name, "problems": len(labelled),
-            "positives": sum(len(p) for _, _, p in labelled) / len(labelled),
-            "objects": sum(len(pr.objects) for _, pr, _ in labelled) / len(labelled),
-            "label_s": round(labelled_at - start, 1),
-            "train_s": round(time.perf_counter() - labelled_at, 1),
-            "epochs": len(model.history), "load": os.getloadavg()[0]}
 
 
 def main(argv: list[str]) -> int:
@@ -81,7 +55,11 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--store", type=Path, default=ROOT / "benchmarks/out/taskography.jsonl")
     args = parser.parse_args(argv)
     if args.train:
-        rows = [train_domain(name) for name in args.domains.split(",")]
+        rows = []
+        for name in args.domains.split(","):
+            model, row = train_domain(name)
+            model.save(models_dir() / row["checkpoint"])
+            rows.append(row)
         with open(ROOT / "benchmarks/results/taskography_training.csv", "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))
             writer.writeheader()

@@ -6,6 +6,7 @@ sgkit.heuristics.landmarks)."""
 from __future__ import annotations
 
 import random
+from pathlib import Path
 from heapq import heappop, heappush
 from itertools import count
 
@@ -214,3 +215,30 @@ def test_negative_conditions_of_axioms_get_twins_and_landmarks(pddlgym_dir):
     result = lama(task)
     assert result.solved and validate_plan(domain, problem, result.actions).valid
     assert result.expanded <= 2 * 113
+
+
+def test_operators_with_mutex_preconditions_are_dropped_for_the_relaxation():
+    """Barman: 258 ground operators ask for a hand that holds a container and is empty.
+    None is ever applicable (on a random walk, the operators applicable in the task and
+    in the pruned one are the same), and without them LAMA's relaxed plans use both hands:
+    it expanded 20,773 states with them; Fast Downward's lama-first, whose translator
+    drops them too, expands 5,195 (measured)."""
+    from sgkit.grounding.mutexes import without_mutex_preconditions
+    from sgkit.pddl import load
+
+    folder = Path(__file__).parent / "data" / "ipc" / "barman-sat11-strips"
+    domain, problem = load(folder / "domain.pddl", folder / "pfile06-021.pddl")
+    task = ground(domain, problem)
+    pruned = without_mutex_preconditions(task)
+    assert len(task.operators) - len(pruned.operators) == 258
+    kept = {id(op) for op in pruned.operators}
+    assert all("left left" in op.name or "right right" in op.name
+               for op in task.operators if id(op) not in kept)
+    rng, state = random.Random(3), task.init
+    for _ in range(200):
+        applicable = list(task.applicable(state))
+        assert {id(op) for op in pruned.applicable(state)} == {id(op) for op in applicable}
+        state = task.apply(rng.choice(applicable), state)
+    result = lama(task)
+    assert result.solved and validate_plan(domain, problem, result.actions).valid
+    assert result.expanded <= 5195

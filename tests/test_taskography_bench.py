@@ -129,3 +129,17 @@ def test_a_model_of_another_domain_is_refused_in_one_line(model, domain, problem
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "does not match the vocabulary" in lines[0], done.stderr
+
+
+def test_retraining_a_domain_gives_the_shipped_checkpoint_byte_for_byte(tmp_path):
+    """Labels and training are deterministic, so the committed data and code make the
+    shipped file again (Rearrangement(1), medium: its 30 problems label in about a second;
+    the other domains take minutes, ``benchmarks/taskography.py --train``)."""
+    from sgkit.bench.taskography_models import train_domain
+    from sgkit.paths import models_dir
+
+    model, figures = train_domain("taskographyv2medium1")
+    assert figures["problems"] == TASKOGRAPHY_TRAIN
+    model.save(tmp_path / figures["checkpoint"])
+    shipped = models_dir() / figures["checkpoint"]
+    assert (tmp_path / figures["checkpoint"]).read_bytes() == shipped.read_bytes()

@@ -46,6 +46,7 @@ facts plus an implicit last value *none of these* (index ``len(variables[v])``),
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 from collections import deque
 from dataclasses import dataclass
@@ -347,3 +348,31 @@ def _has_none(task: Task, variables: list[list[int]], variable_of: list[int]) ->
     result[conditional] = True
     result[var[sorted(task.derived)]] = True        # the axioms may stop deriving them
     return result.tolist()
+
+
+def without_mutex_preconditions(task: Task) -> Task:
+    """``task`` without the operators whose precondition asks for two facts of one mutex
+    group. No reachable state has both, so such an operator is never applicable and plans
+    are unchanged; but the delete relaxation, which sees each fact alone, would use it.
+    In Barman, ``(fill-shot shot1 ingredient1 left left dispenser1)`` asks for the left
+    hand to hold the shot *and* be empty: 258 of the 1648 ground operators are of that
+    kind, and relaxed plans built from them never need the second hand. Fast Downward's
+    translator drops them as well (its 1390 operators are the other 1390)."""
+    group_of: dict[int, list[int]] = {}
+    for index, group in enumerate(mutex_groups(task)):
+        for fact in group:
+            group_of.setdefault(fact, []).append(index)
+
+    def possible(pre: frozenset[int]) -> bool:
+        seen: set[int] = set()
+        for fact in pre:
+            groups = group_of.get(fact, ())
+            if not seen.isdisjoint(groups):
+                return False
+            seen.update(groups)
+        return True
+
+    kept = [op for op in task.operators if possible(op.pre)]
+    if len(kept) == len(task.operators):
+        return task
+    return dataclasses.replace(task, operators=kept)

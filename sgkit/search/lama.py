@@ -46,6 +46,14 @@ lama-first: 979). The twins are what matter there: with them, the state-based co
 expands 973, the path-dependent one 1,089 (``benchmarks/lama_fidelity.md`` compares more
 problems).
 
+**Operators that can never apply are dropped** before the heuristics are built
+(:func:`~sgkit.grounding.mutexes.without_mutex_preconditions`): grounding keeps every
+operator whose preconditions are relaxed-reachable one by one, including some that ask for
+two facts no state has together, and relaxed plans take them. On Barman
+(``tests/data/ipc``), where 258 of 1648 operators ask for a hand both holding and empty,
+LAMA expanded 20,773 states with them and 2,986 without (Fast Downward's lama-first,
+whose translator drops them too: 5,195).
+
 **Preferred operators of h_FF only, by default**, as in Fast Downward's ``lama-first``
 (``landmark_sum(..., pref=false)``). Measured on Blocks with 20 blocks (seed 0), the
 landmark count's preferred operators raise expansions from 117 to 334 (Fast Downward's
@@ -60,6 +68,7 @@ from __future__ import annotations
 import dataclasses
 from math import inf
 
+from ..grounding.mutexes import without_mutex_preconditions
 from ..grounding.negation import with_negation_twins
 from ..grounding.task import Operator, Task
 from ..heuristics.landmarks import ReachedLandmarks, achieving, find_landmarks
@@ -91,6 +100,7 @@ def lama(task: Task, budget: Budget | None = None, boost: int = 1000,
     if task.is_goal(task.init):
         return stats.result("solved", [])
     compiled, original = with_negation_twins(task)
+    compiled = without_mutex_preconditions(compiled)
     unit, to_compiled = unit_cost(compiled)
     ff = HFF(unit)
     landmarks = ReachedLandmarks(find_landmarks(compiled, ff.propagation))
