@@ -23,7 +23,8 @@ from sgkit.grounding import ConditionalEffect, Operator, Task, ground
 from sgkit.heuristics import make_heuristic
 from sgkit.pddl import load, parse_domain, parse_problem
 from sgkit.search import Budget, RegressionResult, regress, regression_plan, search
-from sgkit.search.regression import FactCosts, Mutexes
+from sgkit.grounding.mutexes import Mutexes
+from sgkit.search.regression import FactCosts
 from sgkit.validate import validate_plan
 from test_search import COURIER_DOMAIN, COURIER_PROBLEM, VAULT_DOMAIN, vault_problem
 

@@ -350,6 +350,49 @@ def _has_none(task: Task, variables: list[list[int]], variable_of: list[int]) ->
     return result.tolist()
 
 
+class Mutexes:
+    """Which facts can never be true together, for pruning what no reachable state has:
+    regression's spurious partial states (:mod:`sgkit.search.regression`) and operators
+    whose preconditions clash (:func:`without_mutex_preconditions`).
+
+    Built from the task's mutex groups. A fact's *partners* (the facts sharing a group with
+    it) are collected the first time the fact is asked about: regression only asks about
+    the few facts each regression step adds to a partial state, while a table for all
+    facts of a 150-block task would hold millions of pairs.
+    """
+
+    def __init__(self, task: Task) -> None:
+        self.groups = [frozenset(group) for group in mutex_groups(task)]
+        self.groups_of: dict[int, list[int]] = {}         # per fact: its groups' indices
+        for index, group in enumerate(self.groups):
+            for fact in group:
+                self.groups_of.setdefault(fact, []).append(index)
+        self._partners: dict[int, frozenset[int]] = {}
+
+    def partners(self, fact: int) -> frozenset[int]:
+        """The facts mutex with ``fact``."""
+        found = self._partners.get(fact)
+        if found is None:
+            found = frozenset().union(*(self.groups[i] for i in self.groups_of.get(fact, ())))
+            found -= {fact}
+            self._partners[fact] = found
+        return found
+
+    def clash(self, facts: frozenset[int], among: frozenset[int] | None = None) -> bool:
+        """Whether two of ``facts`` are mutex. With ``among``, only pairs with one fact of
+        ``among`` are checked (the rest are known to be compatible). Without it, two facts
+        clash when they share a group, which takes no partner sets."""
+        if among is not None:
+            return any(not self.partners(fact).isdisjoint(facts) for fact in among)
+        seen: set[int] = set()
+        for fact in facts:
+            groups = self.groups_of.get(fact, ())
+            if not seen.isdisjoint(groups):
+                return True
+            seen.update(groups)
+        return False
+
+
 def without_mutex_preconditions(task: Task) -> Task:
     """``task`` without the operators whose precondition asks for two facts of one mutex
     group. No reachable state has both, so such an operator is never applicable and plans
@@ -358,21 +401,8 @@ def without_mutex_preconditions(task: Task) -> Task:
     hand to hold the shot *and* be empty: 258 of the 1648 ground operators are of that
     kind, and relaxed plans built from them never need the second hand. Fast Downward's
     translator drops them as well (its 1390 operators are the other 1390)."""
-    group_of: dict[int, list[int]] = {}
-    for index, group in enumerate(mutex_groups(task)):
-        for fact in group:
-            group_of.setdefault(fact, []).append(index)
-
-    def possible(pre: frozenset[int]) -> bool:
-        seen: set[int] = set()
-        for fact in pre:
-            groups = group_of.get(fact, ())
-            if not seen.isdisjoint(groups):
-                return False
-            seen.update(groups)
-        return True
-
-    kept = [op for op in task.operators if possible(op.pre)]
+    mutexes = Mutexes(task)
+    kept = [op for op in task.operators if not mutexes.clash(op.pre)]
     if len(kept) == len(task.operators):
         return task
     return dataclasses.replace(task, operators=kept)

@@ -53,7 +53,7 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
-from ..grounding.mutexes import mutex_groups
+from ..grounding.mutexes import Mutexes
 from ..grounding.task import ConditionalEffect, Operator, Task
 from ..heuristics.relaxation import Propagation
 from .common import SearchStats
@@ -117,38 +117,6 @@ def regress(partial: PartialState, op: Operator) -> PartialState | None:
 
 def _condition_size(effect: ConditionalEffect) -> int:
     return len(effect.pre) + len(effect.neg_pre)
-
-
-class Mutexes:
-    """Which facts can never be true together, for pruning spurious partial states.
-
-    Built from the task's mutex groups. A fact's *partners* (the facts sharing a group with
-    it) are collected the first time the fact is asked about: regression only asks about
-    the few facts each regression step adds to a partial state, while a table for all
-    facts of a 150-block task would hold millions of pairs.
-    """
-
-    def __init__(self, task: Task) -> None:
-        self.groups_of: dict[int, list[frozenset[int]]] = {}
-        for group in mutex_groups(task):
-            members = frozenset(group)
-            for fact in group:
-                self.groups_of.setdefault(fact, []).append(members)
-        self._partners: dict[int, frozenset[int]] = {}
-
-    def partners(self, fact: int) -> frozenset[int]:
-        """The facts mutex with ``fact``."""
-        found = self._partners.get(fact)
-        if found is None:
-            found = frozenset().union(*self.groups_of.get(fact, ())) - {fact}
-            self._partners[fact] = found
-        return found
-
-    def clash(self, facts: frozenset[int], among: frozenset[int] | None = None) -> bool:
-        """Whether two of ``facts`` are mutex. With ``among``, only pairs with one fact of
-        ``among`` are checked (the rest are known to be compatible)."""
-        return any(not self.partners(fact).isdisjoint(facts)
-                   for fact in (facts if among is None else among))
 
 
 class FactCosts:
