@@ -20,8 +20,7 @@ reads a problem's scene graph out of its facts (``prune``), does not pay network
 
 from __future__ import annotations
 
-import importlib
-
+from ..lazy import lazy_names
 from .catalog import (AFFORDANCES, affordances_of, floor_plans, is_receptacle_class, objects_for,
                       receptacles_for, room_type_of, room_types, split_of, support_relation,
                       task_room_types)
@@ -33,16 +32,4 @@ __all__ = ["ADJACENT", "AFFORDANCES", "LAYERS", "SceneGraph", "affordances_of", 
            "is_receptacle_class", "load_room", "objects_for", "receptacles_for", "room_data",
            "room_type_of", "room_types", "scene_statistics", "split_of", "support_relation",
            "task_room_types"]
-
-
-def __getattr__(name: str):
-    """Import the scene-graph class's or the rooms' module the first time it is asked for."""
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_names(__name__, _LAZY)
