@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -30,6 +29,7 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
+from sgkit.bench.experiments import children_cpu_seconds
 from sgkit.bench.runner import load_average, machine
 from sgkit.domains import taskography
 from sgkit.learning.inference import load_scorer
@@ -46,13 +46,12 @@ PLAN = ("import sys; from sgkit.cli import main; code = main(sys.argv[1:]); "
 
 def timed(command: list[str]) -> tuple[float, float, str]:
     """(wall s, CPU s of the child, stdout) of one whole process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    before = children_cpu_seconds()
     start = time.perf_counter()
     run = subprocess.run(command, capture_output=True, text=True, check=True, cwd=ROOT,
                          env={**os.environ, "PYTHONPATH": str(ROOT)})
     wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    cpu = children_cpu_seconds() - before
     return wall, cpu, run.stdout
 
 

@@ -143,10 +143,15 @@ def median_run(methods: Mapping[str, Method], domain: Domain, problems: Sequence
     return picked.drop(columns="position").assign(repeats=repeat).reset_index(drop=True)
 
 
+def children_cpu_seconds() -> float:
+    """CPU time (user and system) of this process's children that have ended."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return children.ru_utime + children.ru_stime
+
+
 def cpu_seconds() -> float:
     """CPU time of this process and of its children that have ended (peer planners)."""
-    children = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return time.process_time() + children.ru_utime + children.ru_stime
+    return time.process_time() + children_cpu_seconds()
 
 
 def row(method: str, domain: Domain, problem: Problem, result: Attempt,

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import json
 import os
-import resource
 import subprocess
 import tempfile
 import time
@@ -29,6 +28,7 @@ import pandas as pd
 
 import sgkit
 
+from .experiments import children_cpu_seconds
 from .planners import sgkit_program
 from .reports import markdown
 
@@ -55,19 +55,14 @@ def demo_files() -> tuple[Path, Path]:
     return blocks / "domain.pddl", blocks / "demo.pddl"
 
 
-def cpu_of_children() -> float:
-    used = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return used.ru_utime + used.ru_stime
-
-
 def plan_once(domain: Path, problem: Path, env: dict[str, str]) -> tuple[float, float, bool]:
     """``sgkit plan --json`` as a whole process: its wall-clock and CPU seconds, and
     whether it solved the task."""
-    start, cpu = time.perf_counter(), cpu_of_children()
+    start, cpu = time.perf_counter(), children_cpu_seconds()
     done = subprocess.run([*sgkit_program(), "plan", str(domain), str(problem), "--json"],
                           capture_output=True, text=True, env=env)
     wall = time.perf_counter() - start
-    return wall, cpu_of_children() - cpu, json.loads(done.stdout)["solved"]
+    return wall, children_cpu_seconds() - cpu, json.loads(done.stdout)["solved"]
 
 
 def cold_and_warm(name: str, domain: Path, problem: Path, jit: str = "") -> StartUp:
