@@ -21,6 +21,7 @@ from pathlib import Path
 import pandas as pd
 
 from sgkit.bench import speed, start_up
+from sgkit.bench.runner import load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PDDLGYM = ROOT / "tests" / "data" / "external" / "pddlgym" / "pddl"
@@ -91,7 +92,7 @@ def large_tasks(out: Path) -> list[tuple[str, Path, Path]]:
 def main(argv: list[str] | None = None) -> int:
     args = parse_arguments(argv)
     started = datetime.now().strftime("%Y-%m-%d %H:%M")
-    load_at_start = speed.load_averages()
+    load_at_start = load_average()
     try:
         speed.check_setup(args.planners)
         benchmarks = chosen_benchmarks(args)
@@ -104,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = speed.measure_all(benchmarks, args.planners, limits)
     options = sys.argv[1:] if argv is None else argv
     command = shlex.join(["python", "benchmarks/planner_speed.py", *options])
-    loads = (load_at_start, speed.load_averages())
+    loads = (load_at_start, load_average())
     page, rows = speed.report(runs, args.planners, limits, command, started, loads, ROOT, extra)
     pd.DataFrame([asdict(r) for r in runs]).convert_dtypes().to_csv(args.out / "runs.csv", index=False)
     pd.DataFrame(rows).to_csv(args.out / "planner_speed.csv", index=False)

@@ -136,9 +136,9 @@ def test_the_readme_quotes_the_speed_report_verbatim():
 def test_a_load_above_the_cpu_count_marks_the_report_loaded():
     from sgkit.bench.speed import loaded
 
-    busy = f"{os.cpu_count() + 1:.2f}, 0.50, 0.50"
-    assert "**loaded**" in loaded((busy, "0.10, 0.10, 0.10"))
-    assert loaded(("0.10, 0.10, 0.10", "?")) == ""
+    busy = [os.cpu_count() + 1.0, 0.5, 0.5]
+    assert "**loaded**" in loaded((busy, [0.1, 0.1, 0.1]))
+    assert loaded(([0.1, 0.1, 0.1], [])) == ""
 
 
 def test_a_planner_that_gives_up_is_unsolved_with_its_reason(monkeypatch, tmp_path):

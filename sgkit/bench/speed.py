@@ -427,7 +427,7 @@ def planner_commands(planners: list[str], root: Path) -> list[str]:
 
 
 def report(runs: list[SpeedRun], planners: list[str], limits: dict[str, float], command: str,
-           started: str, loads: tuple[str, str], root: Path,
+           started: str, loads: tuple[list[float], list[float]], root: Path,
            extra: tuple[str, ...] | list[str] = ()) -> tuple[str, list[dict[str, str]]]:
     """The Markdown page and the summary rows; ``loads`` at the start and at the end,
     ``extra`` more lines for the end of the page (the cold and warm start)."""
@@ -452,7 +452,8 @@ def report(runs: list[SpeedRun], planners: list[str], limits: dict[str, float], 
         "",
         f"- Command: `{command}`",
         f"- Machine: {machine()}, {platform.system()} {platform.release()}; load average "
-        f"{loads[0]} at the start, {loads[1]} at the end" + loaded(loads),
+        f"{load_text(loads[0])} at the start, {load_text(loads[1])} at the end"
+        + loaded(loads),
         f"- Versions: {versions(planners)}",
         "- Time limits (wall-clock, whole process): " + ", ".join(
             f"{p} {limits[p]:g} s" for p in planners),
@@ -498,16 +499,16 @@ def report(runs: list[SpeedRun], planners: list[str], limits: dict[str, float], 
     return page, rows
 
 
-def loaded(loads: tuple[str, str]) -> str:
+def loaded(loads: tuple[list[float], list[float]]) -> str:
     """A warning when a load average passed the CPU count: other programs shared the CPUs,
     and every wall-clock time is longer than on a quiet machine."""
-    values = [float(x) for text in loads for x in text.split(", ") if x != "?"]
+    values = [x for at in loads for x in at]
     if values and max(values) > (os.cpu_count() or 1):
         return (" (**loaded**: other programs shared the CPUs, so wall-clock times are "
                 "longer than on a quiet machine)")
     return ""
 
 
-def load_averages() -> str:
-    """The 1, 5 and 15 minute load averages: above the CPU count, planners shared the CPUs."""
-    return ", ".join(f"{x:.2f}" for x in load_average()) or "?"
+def load_text(loads: list[float]) -> str:
+    """The 1, 5 and 15 minute load averages as the report prints them ("?": unknown)."""
+    return ", ".join(f"{x:.2f}" for x in loads) or "?"
