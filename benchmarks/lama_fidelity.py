@@ -1,4 +1,4 @@
-"""sgkit's ``lama`` against Fast Downward's ``lama-first``, and sgkit's default ``lazy-gbfs``.
+"""sgkit's ``lama`` against Fast Downward's ``lama-first``, and sgkit's ``lazy-gbfs`` (the default before it).
 
 Does sgkit's LAMA (:mod:`sgkit.search.lama`) do what Fast Downward's ``--alias lama-first``
 does? Expansions say more than times here: the two evaluate a state at similar speed on
@@ -31,6 +31,7 @@ from pathlib import Path
 
 from sgkit.bench.planners import PLANNERS, Answer, Planner, Sgkit
 from sgkit.bench.runner import ask, load_average, machine
+from sgkit.bench.speed import loaded
 from sgkit.domains.blocks import blocks_domain, generate
 from sgkit.errors import PDDLError
 from sgkit.pddl import load
@@ -44,7 +45,7 @@ BLOCKS = (20, 50, 100)
 PLANNERS_COMPARED: list[Planner] = [
     PLANNERS["fd-lama-first"],
     Sgkit("sgkit-lama", "sgkit: LAMA's first search", "lama", "ff"),
-    PLANNERS["classic"],                                 # sgkit lazy-gbfs, the default
+    PLANNERS["classic"],                                 # sgkit lazy-gbfs, the old default
 ]
 
 
@@ -113,6 +114,7 @@ def main() -> int:
             rows.append([name] + [measure(planner, domain, problem, args.timeout)
                                   for planner in compared])
             print(" | ".join(rows[-1]), flush=True)
+    load_after = load_average()
     lines = [
         "# sgkit's LAMA against Fast Downward's lama-first",
         "",
@@ -120,14 +122,13 @@ def main() -> int:
         f"{args.per_domain} --planners {args.planners}"
         f"{f' --only {args.only}' if args.only else ''}`, "
         f"{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {machine()}, "
-        f"load average {load_before} before and {load_average()} after: **loaded** (a "
-        "machine shared with other jobs, so times include waiting for a core; expansions "
-        "do not depend on the load).",
+        f"load average {load_before} before and {load_after} after"
+        f"{loaded((load_before, load_after))}; expansions do not depend on the load.",
         "",
         "Each cell: expansions / the planner's own time (s) / the whole process's wall "
         "time (s), for a plan that sgkit.validate accepts; otherwise why there is none "
         "(wall time). FD: `fast-downward.py --alias lama-first`; sgkit: `sgkit plan "
-        "--search lama` and `--search lazy-gbfs` (the default).",
+        "--search lama` (the default) and `--search lazy-gbfs` (`classic`).",
         "",
         "| problem | " + " | ".join(p.name for p in compared) + " |",
         "|" + "---|" * (1 + len(compared)),
