@@ -1,6 +1,7 @@
-"""sgkit's ``lama`` against Fast Downward's ``lama-first``, and sgkit's ``lazy-gbfs`` (the default before it).
+"""sgkit's ``lama`` against Fast Downward's ``lama-first``, and sgkit's ``lazy-gbfs``.
 
-Does sgkit's LAMA (:mod:`sgkit.search.lama`) do what Fast Downward's ``--alias lama-first``
+(``lazy-gbfs`` was sgkit's default search before ``lama``.) Does sgkit's LAMA
+(:mod:`sgkit.search.lama`) do what Fast Downward's ``--alias lama-first``
 does? Expansions say more than times here: the two evaluate a state at similar speed on
 the Taskography tasks, so a large gap in expansions means the search or its heuristics
 differ. Each planner runs as a whole process under the benchmark harness's limits
