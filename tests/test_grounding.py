@@ -169,3 +169,47 @@ def test_grounding_is_deterministic():
     assert a.facts == b.facts
     assert [(o.name, o.pre, o.add, o.delete) for o in a.operators] == \
            [(o.name, o.pre, o.add, o.delete) for o in b.operators]
+
+
+def test_selective_join_order_keeps_the_operators_and_their_order(monkeypatch):
+    """The selective join order (static literals with a bound argument first) must change
+    only the speed: the same operators in the same order as the written order gives."""
+    import importlib
+    from pathlib import Path
+    module = importlib.import_module("sgkit.grounding.ground")
+    # On Barman the two orders find some instances in another order (so this fails
+    # without the re-sorting); Taskography's problems are where the order saves time.
+    folder = Path(__file__).parent / "data" / "ipc" / "barman-sat11-strips"
+    domain, problem = load(folder / "domain.pddl", folder / "pfile06-021.pddl")
+    plans = {}
+    original = module.Grounder._join_order
+
+    def recorded(self, rule, first, selective=True):
+        order = original(self, rule, first, selective)
+        plans.setdefault(selective, []).append([j for j, _ in order])
+        return order
+
+    monkeypatch.setattr(module.Grounder, "_join_order", recorded)
+    fast = ground(domain, problem)
+    assert plans[True] != plans[False]         # the orders differ, so results are re-sorted
+    monkeypatch.setattr(module.Grounder, "_join_order",
+                        lambda self, rule, first, selective=True:
+                        original(self, rule, first, selective=False))
+    written = ground(domain, problem)
+    assert fast.facts == written.facts
+    assert [(o.name, o.pre, o.add, o.delete, o.neg_pre) for o in fast.operators] == \
+           [(o.name, o.pre, o.add, o.delete, o.neg_pre) for o in written.operators]
+
+
+def test_operator_copies_keep_every_other_field():
+    import dataclasses
+    from sgkit.grounding.task import ConditionalEffect, Operator
+    effect = ConditionalEffect(frozenset({7}), frozenset(), frozenset({8}), frozenset())
+    op = Operator("(a b)", frozenset({1}), frozenset({2}), frozenset({3}), 2.5, frozenset({4}),
+                  (effect,), "a", ("b",), True)
+    changes = dict(pre=frozenset({5}), add=frozenset({6}), delete=frozenset(),
+                   conditional=())
+    for copy, expected in ((op.with_effects(**changes), dataclasses.replace(op, **changes)),
+                           (op.with_cost(1.0), dataclasses.replace(op, cost=1.0))):
+        assert [getattr(copy, f.name) for f in dataclasses.fields(Operator)] == \
+               [getattr(expected, f.name) for f in dataclasses.fields(Operator)]

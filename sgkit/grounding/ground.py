@@ -30,6 +30,7 @@ from collections import deque
 from collections.abc import Iterator
 from operator import itemgetter
 from dataclasses import dataclass
+from math import inf
 from typing import Callable
 
 from ..errors import GroundingLimit, PDDLError
@@ -108,6 +109,11 @@ class Grounder:
             self.rules += self._rules(Action(derived.name, derived.parameters, derived.body,
                                              head), axiom=True)
         self.derived = domain.derived_predicates | set(self.compiler.names)
+        self._static_facts: dict[str, list[tuple[str, ...]]] = {}
+        for predicate, args in sorted(self.init):
+            if predicate in self.static:
+                self._static_facts.setdefault(predicate, []).append(args)
+        self._fan_outs: dict[tuple[str, tuple[int, ...]], float] = {}   # _static_fan_out's
         self.layer = layers([(rule.action_name,
                               {p for p, _ in rule.positive if p in self.derived},
                               {p for p, _ in rule.negative if p in self.derived})
@@ -168,38 +174,76 @@ class Grounder:
                  for e in plain if e.literal.negated],
                 [e for e in effects if e not in plain])
 
-    def _join_order(self, rule: _Rule, first: int) -> list[tuple[int, tuple[int, ...]]]:
+    def _join_order(self, rule: _Rule, first: int, selective: bool = True
+                    ) -> list[tuple[int, tuple[int, ...]]]:
         """After matching literal ``first``, the order to look up the others in.
 
         Greedy: next, the literal with the most arguments already bound (best: all, a mere
-        membership test). Each entry is (literal index, positions bound at that point).
+        membership test); among those, a *static* literal with a bound argument before the
+        rest, the one matching the fewest facts first (``selective``), and then the longer
+        literal, then the one written first. Each entry is (literal index, positions bound
+        at that point).
+
+        Why static first: a static predicate's facts are all known before exploring, so
+        its fan-out is known (:meth:`_static_fan_out`), and it is usually small, where a
+        fluent's relaxed facts are many. On a Taskography problem, gotoroom's join looked
+        up the fluent ``(inplace ?a ?pstart)`` (every place the robot can reach) before the
+        static ``(placeinroom ?pstart ?r)`` (a room's few places): 72,325 facts tried to
+        find 448 instances. Without ``selective`` this is the *written* order, whose
+        nesting fixes the order instances are found in (see :meth:`explore`).
         """
-        bound = {a for a in rule.positive[first][1] if a.startswith("?")}
+        variables = [{a for a in args if a.startswith("?")} for _, args in rule.positive]
+        bound = set(variables[first])
         remaining = [i for i in range(len(rule.positive)) if i != first]
         order = []
+
+        def bound_positions(i: int) -> tuple[int, ...]:
+            return tuple(k for k, a in enumerate(rule.positive[i][1])
+                         if a not in variables[i] or a in bound)
+
+        def score(i: int) -> tuple[int, float, int]:
+            predicate, args = rule.positive[i]
+            free = sum(1 for a in args if a in variables[i] and a not in bound)
+            fan_out = inf
+            if selective and predicate in self.static and free < len(args):
+                fan_out = self._static_fan_out(predicate, bound_positions(i))
+            return (free, fan_out, -len(args))
+
         while remaining:
-            def score(i: int) -> tuple[int, int]:
-                args = rule.positive[i][1]
-                free = sum(1 for a in args if a.startswith("?") and a not in bound)
-                return (free, -len(args))
             best = min(remaining, key=score)
             remaining.remove(best)
-            args = rule.positive[best][1]
-            order.append((best, tuple(k for k, a in enumerate(args)
-                                      if not a.startswith("?") or a in bound)))
-            bound |= {a for a in args if a.startswith("?")}
+            order.append((best, bound_positions(best)))
+            bound |= variables[best]
         return order
+
+    def _static_fan_out(self, predicate: str, positions: tuple[int, ...]) -> float:
+        """The initial facts of static ``predicate`` per distinct value at ``positions``."""
+        key = (predicate, positions)
+        if key not in self._fan_outs:
+            facts = self._static_facts.get(predicate, [])
+            keys = {tuple(args[k] for k in positions) for args in facts}
+            self._fan_outs[key] = len(facts) / len(keys) if keys else 0.0
+        return self._fan_outs[key]
+
+    def _typed(self, type_predicate: str) -> list[str]:
+        """The objects a type atom ``type:t1|t2`` enumerates, sorted."""
+        types = type_predicate[len("type:"):].split("|")
+        return sorted({o for t in types for o in self.objects_by_type.get(t, [])})
 
     # --- relaxed exploration -------------------------------------------------------------
 
     def explore(self) -> tuple[set[Fact], list[tuple[_Rule, dict[str, str]]]]:
         """All relaxed-reachable facts and action instances."""
         plans = {}                 # (rule index, first literal) -> join order
+        written = {}               # ... -> the written order's literals, if plans differ
         triggers: dict[str, list[tuple[int, int]]] = {}
         needed_indexes: dict[str, set[tuple[int, ...]]] = {}
         for r, rule in enumerate(self.rules):
             for i, (predicate, _) in enumerate(rule.positive):
                 plans[r, i] = self._join_order(rule, i)
+                plain = [j for j, _ in self._join_order(rule, i, selective=False)]
+                if plain != [j for j, _ in plans[r, i]]:
+                    written[r, i] = [i] + plain
                 triggers.setdefault(predicate, []).append((r, i))
                 for j, positions in plans[r, i]:
                     needed_indexes.setdefault(rule.positive[j][0], set()).add(positions)
@@ -211,10 +255,8 @@ class Grounder:
         queue: deque[Fact] = deque(sorted(self.init))   # sorted: the same order every run
         for t in sorted({p for rule in self.rules for p, _ in rule.positive
                          if p.startswith("type:")}):
-            types = t[len("type:"):].split("|")
-            queue.extend((t, (o,)) for o in sorted({o for ty in types
-                                                    for o in self.objects_by_type.get(ty, [])}))
-        reached: set[Fact] = set(queue)
+            queue.extend((t, (o,)) for o in self._typed(t))
+        reached: dict[Fact, int] = {fact: k for k, fact in enumerate(queue)}  # -> arrival
         found: set[tuple[int, tuple[str, ...]]] = set()
         instances: list[tuple[_Rule, dict[str, str]]] = []
         for r, rule in enumerate(self.rules):
@@ -225,7 +267,7 @@ class Grounder:
                 instances.append((rule, {}))
                 for new in self._relaxed_adds(rule, {}):
                     if new not in reached:
-                        reached.add(new)
+                        reached[new] = len(reached)
                         queue.append(new)
         while queue:
             self.check_time()
@@ -238,7 +280,10 @@ class Grounder:
                 start = _unify(rule.positive[i][1], args, {})
                 if start is None:
                     continue
-                for k, binding in enumerate(self._join(rule, plans[r, i], start, index)):
+                joined = self._join(rule, plans[r, i], start, index)
+                if (r, i) in written and len(joined) > 1:
+                    joined.sort(key=self._arrival_order(rule, written[r, i], reached))
+                for k, binding in enumerate(joined):
                     if k % 4096 == 4095:
                         self.check_time()
                     key = (r, tuple(binding[v] for v in rule.variables))
@@ -248,9 +293,22 @@ class Grounder:
                     instances.append((rule, binding))
                     for new in self._relaxed_adds(rule, binding):
                         if new not in reached:
-                            reached.add(new)
+                            reached[new] = len(reached)
                             queue.append(new)
-        return reached, instances
+        return set(reached), instances
+
+    @staticmethod
+    def _arrival_order(rule: _Rule, literals: list[int], reached: dict[Fact, int]):
+        """The sort key that puts a join's bindings in the order the written join order
+        finds them: its nested loops take each literal's facts in order of arrival.
+
+        The selective join order only makes the join faster; this keeps the instances, and so the
+        operators, their order, the search's tie-breaking and every count that depends on
+        it exactly as they were.
+        """
+        templates = [(rule.positive[j][0], _instantiator(rule.positive[j][1]))
+                     for j in literals]
+        return lambda binding: [reached[p, args(binding)] for p, args in templates]
 
     def _join(self, rule: _Rule, order, start: dict[str, str], index) -> list[dict[str, str]]:
         """Extend the binding ``start`` over the remaining literals, one literal at a time."""

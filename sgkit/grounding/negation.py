@@ -48,18 +48,19 @@ def with_negation_twins(task: Task) -> tuple[Task, dict[int, Operator]]:
     twin = {fact: len(task.facts) + i for i, fact in enumerate(sorted(needed_false))}
     facts = task.facts + [f"(not {task.facts[fact]})" for fact in sorted(needed_false)]
 
+    twinned = frozenset(twin)
+    nothing: frozenset[int] = frozenset()
+
     def twins(facts_: frozenset[int]) -> frozenset[int]:
-        return frozenset(twin[f] for f in facts_ if f in twin)
+        hit = facts_ & twinned
+        return frozenset([twin[f] for f in hit]) if hit else nothing
 
     def effect(e: ConditionalEffect) -> ConditionalEffect:
-        return dataclasses.replace(e, pre=e.pre | twins(e.neg_pre),
-                                   add=e.add | twins(e.delete - e.add),
-                                   delete=e.delete | twins(e.add))
+        return ConditionalEffect(e.pre | twins(e.neg_pre), e.neg_pre,
+                                 e.add | twins(e.delete - e.add), e.delete | twins(e.add))
 
-    copies = [dataclasses.replace(op, pre=op.pre | twins(op.neg_pre),
-                                  add=op.add | twins(op.delete - op.add),
-                                  delete=op.delete | twins(op.add),
-                                  conditional=tuple(map(effect, op.conditional)))
+    copies = [op.with_effects(op.pre | twins(op.neg_pre), op.add | twins(op.delete - op.add),
+                              op.delete | twins(op.add), tuple(map(effect, op.conditional)))
               for op in task.operators]
     axioms = [dataclasses.replace(a, pre=a.pre | twins(a.neg_pre)) for a in task.axioms]
     init = task.init | {twin[f] for f in needed_false - task.init}

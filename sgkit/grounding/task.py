@@ -84,6 +84,19 @@ class Operator:
                 delete |= effect.delete
         return (state - (delete - add)) | add
 
+    def with_effects(self, pre: frozenset[int], add: frozenset[int], delete: frozenset[int],
+                     conditional: tuple[ConditionalEffect, ...]) -> "Operator":
+        """A copy with other preconditions and effects, everything else kept. Compilations
+        copy every operator of tasks of 60,000, and a constructor call costs a sixth of
+        ``dataclasses.replace``."""
+        return Operator(self.name, pre, add, delete, self.cost, self.neg_pre, conditional,
+                        self.action, self.args, self.is_goal_test)
+
+    def with_cost(self, cost: float) -> "Operator":
+        """A copy at another cost (see :meth:`with_effects`)."""
+        return Operator(self.name, self.pre, self.add, self.delete, cost, self.neg_pre,
+                        self.conditional, self.action, self.args, self.is_goal_test)
+
     def __repr__(self) -> str:
         return f"Operator{self.name}"
 

@@ -73,7 +73,12 @@ from .base import Heuristic
 from .propagation import AXIOM, NO_FACT, relaxed_task
 
 JIT = os.environ.get("SGKIT_JIT", "")    # "0": plain Python, "1": compiled, else tiered
-COMPILE_AFTER = 0.3                      # CPU seconds in the plain loops before compiling
+# CPU seconds in the plain loops before compiling: about what switching costs (importing
+# numba, 0.25 s, and loading the cached code, 0.5 s, measured on a Taskography problem).
+# Waiting as long as the switch costs is never worse than twice the best choice made
+# knowing the future (the ski-rental argument); 0.3 s, used before, let many short
+# searches (a PLOI step, say) pay the switch for a few hundred milliseconds of loops.
+COMPILE_AFTER = 0.8
 COMPILE_LARGER_THAN = 20_000             # relaxed actions: compile from the start
 
 

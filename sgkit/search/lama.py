@@ -84,8 +84,7 @@ def unit_cost(task: Task) -> tuple[Task, dict[int, Operator]]:
     from the copy's operators (by ``id``) back to the task's own."""
     if not task.uses_costs:
         return task, {id(op): op for op in task.operators}
-    copies = [dataclasses.replace(op, cost=0.0 if op.is_goal_test else 1.0)
-              for op in task.operators]
+    copies = [op.with_cost(0.0 if op.is_goal_test else 1.0) for op in task.operators]
     unit = dataclasses.replace(task, operators=copies, uses_costs=False)
     return unit, {id(copy): op for copy, op in zip(copies, task.operators)}
 
