@@ -23,6 +23,7 @@ from sgkit.heuristics import relaxation
 from sgkit.heuristics.landmarks import LandmarkCount
 from sgkit.heuristics.relaxation import HAdd, HFF, HMax
 from sgkit.pddl import parse_problem
+from sgkit.pddl.writer import write_domain, write_problem
 from test_derived import paths
 from test_heuristics import SMALL_TASKS, small
 
@@ -188,7 +189,8 @@ h = HFF(task)
 states = [task.init] + [child for _, child in task.successors(task.init)]
 values = [[h(s), [op.name for op in h.evaluate(s)[1]]] for s in states]
 print(json.dumps({"import": loaded_by_import, "compiled": h.propagation.compiled,
-                  "numba": "numba" in sys.modules, "values": values}))
+                  "numba": "numba" in sys.modules, "numpy": "numpy" in sys.modules,
+                  "values": values}))
 """
 
 
@@ -205,6 +207,29 @@ def test_sgkit_jit_forces_a_tier_and_importing_the_planner_never_loads_numba():
     assert (plain["compiled"], plain["numba"]) == (False, False)
     assert (compiled["compiled"], compiled["numba"]) == (True, True)
     assert plain["values"] == compiled["values"]
+    assert plain["numpy"] is False              # the plain tier runs without numpy too
+
+
+CLI_SCRIPT = """
+import sys
+from sgkit.cli import main
+code = main(sys.argv[1:])
+print("numpy" in sys.modules, "numba" in sys.modules, code)
+"""
+
+
+@pytest.mark.parametrize("search, numpy_loaded", [("lazy-gbfs", False), ("lama", True)])
+def test_a_small_plan_imports_numpy_only_for_the_searches_that_need_it(tmp_path, search,
+                                                                       numpy_loaded):
+    """numpy costs 0.1 s of a small plan's start-up: lazy greedy search with h_FF never
+    imports it on a small task; LAMA does, for its mutex groups."""
+    (tmp_path / "d.pddl").write_text(write_domain(blocks_domain()))
+    (tmp_path / "p.pddl").write_text(write_problem(generate(6, 3, seed=1)))
+    done = subprocess.run([sys.executable, "-c", CLI_SCRIPT, "plan", str(tmp_path / "d.pddl"),
+                           str(tmp_path / "p.pddl"), "--search", search],
+                          env={**os.environ, "SGKIT_JIT": ""}, check=True,
+                          capture_output=True, text=True)
+    assert done.stdout.split()[-3:] == [str(numpy_loaded), "False", "0"]
 
 
 # --- numba's cache -----------------------------------------------------------------------

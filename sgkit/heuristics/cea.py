@@ -74,11 +74,13 @@ import math
 from dataclasses import dataclass
 from heapq import heappop, heappush
 from itertools import count
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
-from ..grounding.mutexes import FiniteDomainTask, finite_domain
 from ..grounding.task import Operator, State, Task
 from .base import Heuristic
+
+if TYPE_CHECKING:        # imported where used: it needs numpy (see h_CEA's __init__)
+    from ..grounding.mutexes import FiniteDomainTask
 
 Assignment = tuple[int, int]    # (variable, value), or (context slot, value) in a transition
 # A DTG edge before slots are numbered: (operator, source, target, conditions, side effects).
@@ -374,6 +376,10 @@ class ContextEnhancedAdditive(Heuristic):
     name = "cea"
 
     def __init__(self, task: Task) -> None:
+        # Imported here: the mutex groups are found with numpy, which plans that do not
+        # use h_CEA need not import (0.1 s of a small problem's start-up).
+        from ..grounding.mutexes import finite_domain
+
         super().__init__(task)
         self.fdr = finite_domain(task)
         self.graphs = TransitionGraphs(self.fdr)

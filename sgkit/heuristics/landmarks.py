@@ -53,14 +53,15 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
-from typing import Iterable
-
-import numpy as np
+from typing import TYPE_CHECKING, Iterable
 
 from ..grounding.task import Operator, State, Task
 from .base import Heuristic
 from .propagation import NO_FACT
 from .relaxation import Propagation
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 def relaxed_reachable(propagation: Propagation, state: State, forbidden: int = NO_FACT
@@ -68,7 +69,7 @@ def relaxed_reachable(propagation: Propagation, state: State, forbidden: int = N
     """Which facts are reachable from ``state`` ignoring deletes (and negative
     preconditions), when no action may add ``forbidden``: a boolean array by fact."""
     cost, _, _ = propagation.fact_costs(state, additive=False, forbidden=forbidden)
-    return np.isfinite(cost)
+    return cost < math.inf
 
 
 @dataclass

@@ -23,8 +23,6 @@ from __future__ import annotations
 from heapq import heappop, heappush
 from typing import NamedTuple
 
-import numpy as np
-
 from ..grounding.task import Task
 
 NO_FACT = -1         # ``forbidden`` when no fact is forbidden
@@ -82,7 +80,10 @@ class RelaxedTask(NamedTuple):
                 self.achievers[self.achiever_start[fact]:self.achiever_start[fact + 1]]]
 
     def as_arrays(self) -> RelaxedTask:
-        """The same task as numpy arrays, what the compiled loops take."""
+        """The same task as numpy arrays, what the compiled loops take. (numpy is imported
+        here, with the compiled tier: the plain tier runs without it.)"""
+        import numpy as np
+
         kinds = {"cost": np.float64, "nothing_paid": np.float64, "unreached": np.float64,
                  "unset": np.bool_}
         return RelaxedTask(*(np.array(field, dtype=kinds.get(name, np.int64))

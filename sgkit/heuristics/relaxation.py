@@ -64,13 +64,15 @@ from __future__ import annotations
 import math
 import os
 from time import process_time
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from ..grounding.task import Operator, State, Task
 from . import propagation
 from .base import Heuristic
 from .propagation import AXIOM, NO_FACT, relaxed_task
+
+if TYPE_CHECKING:
+    import numpy as np
 
 JIT = os.environ.get("SGKIT_JIT", "")    # "0": plain Python, "1": compiled, else tiered
 # CPU seconds in the plain loops before compiling: about what switching costs (importing
@@ -139,10 +141,10 @@ class Propagation:
         return self.loops is not propagation
 
     def compile(self) -> None:
-        """Switch to the compiled tier (importing numba, once per process)."""
+        """Switch to the compiled tier (importing numpy and numba, once per process)."""
         from . import compiled
         self.relaxed, self.loops = self.lists.as_arrays(), compiled
-        self.every_fact = np.arange(self.lists.n_facts)
+        self.every_fact = compiled.every_fact(self.lists.n_facts)
 
     def explore(self, state: State, additive: bool, forbidden: int = NO_FACT,
                 to_end: bool = False) -> tuple:
@@ -152,8 +154,8 @@ class Propagation:
             self.compile()
         goal = self.every_fact if to_end else self.relaxed.goal
         if self.compiled:
-            state_array = np.fromiter(state, dtype=np.int64, count=len(state))
-            return self.loops.explore(self.relaxed, state_array, goal, additive, forbidden)
+            return self.loops.explore(self.relaxed, self.loops.state_array(state), goal,
+                                      additive, forbidden)
         start = process_time()
         result = propagation.explore(self.relaxed, state, goal, additive, forbidden)
         self.spent += process_time() - start
@@ -170,6 +172,8 @@ class Propagation:
                    forbidden: int = NO_FACT) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(cost, level, best supporter) arrays of every fact of the task, *true* left out,
         with the exploration run to the end rather than stopped at the goal."""
+        import numpy as np          # only landmarks ask for this, and LAMA needs numpy anyway
+
         cost, level, supporter = self.explore(state, additive, forbidden, to_end=True)
         return (np.asarray(cost, dtype=np.float64)[:-1], np.asarray(level)[:-1],
                 np.asarray(supporter)[:-1])

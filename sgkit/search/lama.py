@@ -68,7 +68,6 @@ from __future__ import annotations
 import dataclasses
 from math import inf
 
-from ..grounding.mutexes import without_mutex_preconditions
 from ..grounding.negation import with_negation_twins
 from ..grounding.task import Operator, Task
 from ..heuristics.landmarks import ReachedLandmarks, achieving, find_landmarks
@@ -98,6 +97,10 @@ def lama(task: Task, budget: Budget | None = None, boost: int = 1000,
     stats = SearchStats()
     if task.is_goal(task.init):
         return stats.result("solved", [])
+    # Imported here, not at the top: the mutex groups are found with numpy, and plans by
+    # the other searches, which never call this, start 0.1 s sooner without it.
+    from ..grounding.mutexes import without_mutex_preconditions
+
     compiled, original = with_negation_twins(task)
     compiled = without_mutex_preconditions(compiled)
     unit, to_compiled = unit_cost(compiled)

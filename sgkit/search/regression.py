@@ -53,7 +53,6 @@ from heapq import heappop, heappush
 from itertools import count
 from math import inf
 
-from ..grounding.mutexes import Mutexes
 from ..grounding.task import ConditionalEffect, Operator, Task
 from ..heuristics.relaxation import Propagation
 from .common import SearchStats
@@ -162,6 +161,8 @@ def regression_plan(task: Task, budget: Budget | None = None, fact_costs: str = 
     if task.axioms:            # derived facts have no achievers to regress through
         return _result(stats, "failed")
     h = FactCosts(task, fact_costs)
+    from ..grounding.mutexes import Mutexes   # here: it imports numpy (see search.lama)
+
     mutexes = Mutexes(task)
     achievers: dict[int, list[Operator]] = {}   # fact -> operators (maybe) adding it
     removers: dict[int, list[Operator]] = {}    # fact -> operators (maybe) making it false
