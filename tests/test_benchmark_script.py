@@ -121,16 +121,16 @@ def test_cold_and_warm_share_one_fresh_numba_cache(monkeypatch, tmp_path):
     assert any(line.startswith("| demo | 1 | 2.00 | 3.00 |") for line in lines)
 
 
-def test_the_readme_quotes_the_speed_report_verbatim():
-    """The README's speed tables are copied from benchmarks/planner_speed.md, between
-    ``<!-- planner_speed.md -->`` markers, so a rerun that is not copied over fails here."""
+def test_the_readme_quotes_the_speed_reports_verbatim():
+    """The README's speed tables are copied from the reports in benchmarks/ they name,
+    between ``<!-- planner_speed.md -->`` and ``<!-- /planner_speed.md -->`` markers (or
+    another report's name), so a rerun that is not copied over fails here."""
     readme = (ROOT / "README.md").read_text()
-    report = (ROOT / "benchmarks" / "planner_speed.md").read_text()
-    quoted = re.findall(r"<!-- planner_speed\.md -->\n(.*?)\n<!-- /planner_speed\.md -->",
-                        readme, re.S)
-    assert quoted
-    for text in quoted:
-        assert text.startswith("|") and text in report, text[:200]
+    quoted = re.findall(r"<!-- ([a-z_]+\.md) -->\n(.*?)\n<!-- /\1 -->", readme, re.S)
+    assert "planner_speed.md" in {name for name, _ in quoted}
+    for name, text in quoted:
+        report = (ROOT / "benchmarks" / name).read_text()
+        assert text.startswith("|") and text in report, (name, text[:200])
 
 
 def test_a_load_above_the_cpu_count_marks_the_report_loaded():

@@ -1,8 +1,8 @@
 """Cold and warm start of the compiled relaxed heuristics (issue 12), as whole processes.
 
 The relaxed heuristics' loops are compiled by numba (:mod:`sgkit.heuristics.compiled`) once a
-search has spent 0.3 CPU s in them or the task has more than 20,000 relaxed actions
-(:mod:`sgkit.heuristics.relaxation`). ``cache=True`` writes the machine code to disk, so
+search has spent ``COMPILE_AFTER`` CPU seconds in them or the task has more than
+``COMPILE_LARGER_THAN`` relaxed actions (:mod:`sgkit.heuristics.relaxation`). ``cache=True`` writes the machine code to disk, so
 only the first process to compile pays for it: that is the *cold* start, the first plan
 after an install. Every later process loads the cache: the *warm* start.
 
@@ -28,6 +28,7 @@ import pandas as pd
 
 import sgkit
 
+from ..heuristics.relaxation import COMPILE_AFTER, COMPILE_LARGER_THAN
 from .experiments import children_cpu_seconds
 from .planners import sgkit_program
 from .reports import markdown
@@ -101,8 +102,9 @@ def section(results: list[StartUp]) -> list[str]:
             "install), the second loads that cache (warm: every later plan). Seconds are "
             "wall-clock, and CPU seconds of the process (user and system), which a busy "
             "machine changes less; their difference is the compilation. Under the "
-            "default tiers a search compiles after 0.3 CPU s in the plain-Python loops or "
-            "from the start beyond 20,000 relaxed actions; `SGKIT_JIT=1` compiles from the "
+            f"default tiers a search compiles after {COMPILE_AFTER} CPU s in the plain-Python "
+            f"loops or from the start beyond {COMPILE_LARGER_THAN:,} relaxed actions; "
+            "`SGKIT_JIT=1` compiles from the "
             "first call, as `make venv` does once on make demo's task.",
             "",
             markdown(table.set_index("task"), corner="task"),
