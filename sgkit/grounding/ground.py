@@ -256,7 +256,14 @@ class Grounder:
         for t in sorted({p for rule in self.rules for p, _ in rule.positive
                          if p.startswith("type:")}):
             queue.extend((t, (o,)) for o in self._typed(t))
-        reached: dict[Fact, int] = {fact: k for k, fact in enumerate(queue)}  # -> arrival
+        reached: set[Fact] = set(queue)
+        # The arrival number of each fact a re-sorted join reads (see _arrival_order): only
+        # those, since a dict of every fact costs more memory than the set of them.
+        sorted_by = {self.rules[r].positive[j][0] for (r, _), literals in written.items()
+                     for j in literals}
+        arrival: dict[Fact, int] = {fact: k for k, fact in enumerate(queue)
+                                    if fact[0] in sorted_by}
+        arrived = len(queue)
         found: set[tuple[int, tuple[str, ...]]] = set()
         instances: list[tuple[_Rule, dict[str, str]]] = []
         for r, rule in enumerate(self.rules):
@@ -267,8 +274,11 @@ class Grounder:
                 instances.append((rule, {}))
                 for new in self._relaxed_adds(rule, {}):
                     if new not in reached:
-                        reached[new] = len(reached)
+                        reached.add(new)
                         queue.append(new)
+                        if new[0] in sorted_by:
+                            arrival[new] = arrived
+                        arrived += 1
         while queue:
             self.check_time()
             fact = queue.popleft()
@@ -282,7 +292,7 @@ class Grounder:
                     continue
                 joined = self._join(rule, plans[r, i], start, index)
                 if (r, i) in written and len(joined) > 1:
-                    joined.sort(key=self._arrival_order(rule, written[r, i], reached))
+                    joined.sort(key=self._arrival_order(rule, written[r, i], arrival))
                 for k, binding in enumerate(joined):
                     if k % 4096 == 4095:
                         self.check_time()
@@ -293,12 +303,15 @@ class Grounder:
                     instances.append((rule, binding))
                     for new in self._relaxed_adds(rule, binding):
                         if new not in reached:
-                            reached[new] = len(reached)
+                            reached.add(new)
                             queue.append(new)
-        return set(reached), instances
+                            if new[0] in sorted_by:
+                                arrival[new] = arrived
+                            arrived += 1
+        return reached, instances
 
     @staticmethod
-    def _arrival_order(rule: _Rule, literals: list[int], reached: dict[Fact, int]):
+    def _arrival_order(rule: _Rule, literals: list[int], arrival: dict[Fact, int]):
         """The sort key that puts a join's bindings in the order the written join order
         finds them: its nested loops take each literal's facts in order of arrival.
 
@@ -308,7 +321,7 @@ class Grounder:
         """
         templates = [(rule.positive[j][0], _instantiator(rule.positive[j][1]))
                      for j in literals]
-        return lambda binding: [reached[p, args(binding)] for p, args in templates]
+        return lambda binding: [arrival[p, args(binding)] for p, args in templates]
 
     def _join(self, rule: _Rule, order, start: dict[str, str], index) -> list[dict[str, str]]:
         """Extend the binding ``start`` over the remaining literals, one literal at a time."""
