@@ -30,6 +30,11 @@ ROOT = Path(__file__).resolve().parent.parent
 TASKOGRAPHY = ROOT / "data" / "taskography" / "taskographyv4medium5"
 
 
+def shown(path: Path) -> str:
+    """``path`` relative to the repository when it lies inside it."""
+    return str(path.relative_to(ROOT) if path.is_relative_to(ROOT) else path)
+
+
 def cpu_per_call(propagation: Propagation, state, calls: int) -> float:
     start = time.process_time()
     for _ in range(calls):
@@ -69,7 +74,7 @@ def main(argv: list[str]) -> int:
              f"{datetime.now().strftime('%Y-%m-%d %H:%M')}; {machine()}, load average "
              f"{', '.join(f'{v:.2f}' for v in load_average())}.",
              "",
-             f"- Task: `{args.problem.relative_to(ROOT) if args.problem.is_relative_to(ROOT) else args.problem}` "
+             f"- Task: `{shown(args.problem)}` "
              f"({len(task.operators)} operators, {len(propagation.lists.cost)} relaxed actions)",
              f"- Switch after {COMPILE_AFTER} CPU s in the plain loops (`COMPILE_AFTER`); {scipy}.",
              "",

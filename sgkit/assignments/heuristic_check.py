@@ -45,7 +45,7 @@ def _values(values: Sequence[float]) -> str:
 
 def unit_cost(task: Task) -> Task:
     """The same task with every operator costing 1 (to recognise ignored costs)."""
-    return replace(task, operators=[replace(op, cost=1.0) for op in task.operators])
+    return replace(task, operators=[op.with_cost(1.0) for op in task.operators])
 
 
 def unreachable_task() -> Task:

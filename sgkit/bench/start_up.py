@@ -2,9 +2,10 @@
 
 The relaxed heuristics' loops are compiled by numba (:mod:`sgkit.heuristics.compiled`) once a
 search has spent ``COMPILE_AFTER`` CPU seconds in them or the task has more than
-``COMPILE_LARGER_THAN`` relaxed actions (:mod:`sgkit.heuristics.relaxation`). ``cache=True`` writes the machine code to disk, so
-only the first process to compile pays for it: that is the *cold* start, the first plan
-after an install. Every later process loads the cache: the *warm* start.
+``COMPILE_LARGER_THAN`` relaxed actions (:mod:`sgkit.heuristics.relaxation`).
+``cache=True`` writes the machine code to disk, so only the first process to compile pays
+for it: that is the *cold* start, the first plan after an install. Every later process
+loads the cache: the *warm* start.
 
 :func:`measure` times both with an empty cache of its own: numba writes to the folder
 ``NUMBA_CACHE_DIR`` names, before it looks beside the source, so pointing it at a fresh

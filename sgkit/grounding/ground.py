@@ -263,7 +263,14 @@ class Grounder:
                      for j in literals}
         arrival: dict[Fact, int] = {fact: k for k, fact in enumerate(queue)
                                     if fact[0] in sorted_by}
-        arrived = len(queue)
+
+        def reach(fact: Fact) -> None:
+            """A new fact: queued, and numbered if a re-sorted join reads it."""
+            if fact[0] in sorted_by:
+                arrival[fact] = len(reached)
+            reached.add(fact)
+            queue.append(fact)
+
         found: set[tuple[int, tuple[str, ...]]] = set()
         instances: list[tuple[_Rule, dict[str, str]]] = []
         for r, rule in enumerate(self.rules):
@@ -274,11 +281,7 @@ class Grounder:
                 instances.append((rule, {}))
                 for new in self._relaxed_adds(rule, {}):
                     if new not in reached:
-                        reached.add(new)
-                        queue.append(new)
-                        if new[0] in sorted_by:
-                            arrival[new] = arrived
-                        arrived += 1
+                        reach(new)
         while queue:
             self.check_time()
             fact = queue.popleft()
@@ -303,11 +306,7 @@ class Grounder:
                     instances.append((rule, binding))
                     for new in self._relaxed_adds(rule, binding):
                         if new not in reached:
-                            reached.add(new)
-                            queue.append(new)
-                            if new[0] in sorted_by:
-                                arrival[new] = arrived
-                            arrived += 1
+                            reach(new)
         return reached, instances
 
     @staticmethod
@@ -315,9 +314,9 @@ class Grounder:
         """The sort key that puts a join's bindings in the order the written join order
         finds them: its nested loops take each literal's facts in order of arrival.
 
-        The selective join order only makes the join faster; this keeps the instances, and so the
-        operators, their order, the search's tie-breaking and every count that depends on
-        it exactly as they were.
+        The selective join order only makes the join faster; this keeps the instances, and
+        so the operators, their order, the search's tie-breaking and every count that
+        depends on it exactly as they were.
         """
         templates = [(rule.positive[j][0], _instantiator(rule.positive[j][1]))
                      for j in literals]

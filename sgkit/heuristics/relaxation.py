@@ -76,7 +76,7 @@ if TYPE_CHECKING:
 
 JIT = os.environ.get("SGKIT_JIT", "")    # "0": plain Python, "1": compiled, else tiered
 # CPU seconds in the plain loops before compiling: about what switching costs (importing
-# numba, 0.25 s, and loading the cached code, 0.5 s, measured on a Taskography problem).
+# numba and the first compiled call: 0.73-0.89 s, benchmarks/tier_switch.md).
 # Waiting as long as the switch costs is never worse than twice the best choice made
 # knowing the future (the ski-rental argument); 0.3 s, used before, let many short
 # searches (a PLOI step, say) pay the switch for a few hundred milliseconds of loops.
